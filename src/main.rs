@@ -58,6 +58,22 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Frozen-time stability along the nominal trajectory: closed- and
+    /// open-loop modes (rigid, slosh, bending, actuator, controller) with and
+    /// without slosh, the pitch loop's margins, Bode and Nichols charts.
+    Stability {
+        /// Scenario file (TOML); default: the paper's launcher, built in.
+        scenario: Option<PathBuf>,
+        /// Analysis times A:STEP:B, s (default 1:1:duration, the whole burn).
+        #[arg(long)]
+        times: Option<String>,
+        /// Output folder.
+        #[arg(long, default_value = "out-stability")]
+        out: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// The equivalent pendulum model of a cylindrical tank (the paper's Eq. 1).
     Tank {
         /// Tank diameter, m.
@@ -129,6 +145,9 @@ fn run(cmd: Command) -> Result<(), Fail> {
             cmd::simulate::run(&model, &state, until, out, method, dt, tol)
         }
         Command::Fly { scenario, out, quiet } => cmd::fly::run(scenario.as_deref(), &out, quiet),
+        Command::Stability { scenario, times, out, quiet } => {
+            cmd::stability::run(scenario.as_deref(), times.as_deref(), &out, quiet)
+        }
         Command::Tank { diameter, fill_height, density, modes, acceleration, damping, json } => {
             cmd::tank::run(diameter, fill_height, density, modes, acceleration, damping, json)
         }

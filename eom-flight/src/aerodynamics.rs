@@ -14,45 +14,51 @@
 //!   angles with slope `C_Nα` (1/rad), acting at the centre of pressure
 //!   `X_cp` (m from the aft end).
 
+//!
+//! The functions are generic in the scalar (`f64` in flight, dual numbers
+//! in the frozen-time linearization, [`crate::stability`]).
+
 use crate::environment::atmosphere::Air;
 use crate::scenario::Aerodynamics;
 use crate::table::interp;
-use nalgebra::Vector3;
+use nalgebra::{RealField, Vector3};
 
 /// Air data of the air-relative velocity.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AirData {
+pub struct AirData<T = f64> {
     /// Air-relative speed, m/s.
-    pub speed: f64,
+    pub speed: T,
     /// Mach number.
-    pub mach: f64,
+    pub mach: T,
     /// Dynamic pressure, Pa.
-    pub qbar: f64,
+    pub qbar: T,
     /// Angle of attack, rad (see the module documentation).
-    pub alpha: f64,
+    pub alpha: T,
     /// Sideslip angle, rad.
-    pub beta: f64,
+    pub beta: T,
 }
 
 /// Air data of the air-relative velocity `v_rel` (body axes, m/s) in `air`.
-pub fn air_data(v_rel: &Vector3<f64>, air: &Air) -> AirData {
+pub fn air_data<T: RealField + Copy>(v_rel: &Vector3<T>, air: &Air) -> AirData<T> {
     let speed = v_rel.norm();
+    let c = |v: f64| -> T { nalgebra::convert(v) };
     AirData {
         speed,
-        mach: speed / air.speed_of_sound,
-        qbar: 0.5 * air.density * speed * speed,
+        mach: speed / c(air.speed_of_sound),
+        qbar: c(0.5) * c(air.density) * speed * speed,
         alpha: v_rel.z.atan2(v_rel.x),
         beta: v_rel.y.atan2(v_rel.x),
     }
 }
 
 /// The aerodynamic force, N, in body axes (acting at the centre of pressure).
-pub fn force(a: &Aerodynamics, d: &AirData) -> Vector3<f64> {
-    let qs = d.qbar * a.reference_area;
+pub fn force<T: RealField + Copy>(a: &Aerodynamics, d: &AirData<T>) -> Vector3<T> {
+    let c = |v: f64| -> T { nalgebra::convert(v) };
+    let qs = d.qbar * c(a.reference_area);
     Vector3::new(
         -qs * interp(&a.mach, &a.axial_coefficient, d.mach),
-        -qs * a.normal_slope * d.beta,
-        -qs * a.normal_slope * d.alpha,
+        -qs * c(a.normal_slope) * d.beta,
+        -qs * c(a.normal_slope) * d.alpha,
     )
 }
 

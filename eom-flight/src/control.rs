@@ -13,20 +13,21 @@
 //! command, limited in angle, as a first-order lag `δ̇ = (sat(δ_c) − δ)/τ`
 //! limited in rate.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{RealField, UnitQuaternion, Vector3};
 
 /// Attitude error rotation vector, rad, of the actual attitude `q` from the
 /// commanded `qc` (both body → NED), in body axes.
-pub fn attitude_error(qc: &UnitQuaternion<f64>, q: &UnitQuaternion<f64>) -> Vector3<f64> {
-    let e = qc.inverse() * q;
-    let s = if e.w < 0.0 { -2.0 } else { 2.0 };
-    s * e.imag()
+pub fn attitude_error<T: RealField + Copy>(qc: &UnitQuaternion<f64>, q: &UnitQuaternion<T>) -> Vector3<T> {
+    let e = qc.cast::<T>().inverse() * q;
+    let s: T = nalgebra::convert(if e.w < T::zero() { -2.0 } else { 2.0 });
+    e.imag() * s
 }
 
 /// The actuator's angle rate, rad/s: command `cmd` saturated at `max`,
 /// followed with time constant `tau`, rate-limited at `rate`.
-pub fn actuator_rate(angle: f64, cmd: f64, max: f64, rate: f64, tau: f64) -> f64 {
-    ((cmd.clamp(-max, max) - angle) / tau).clamp(-rate, rate)
+pub fn actuator_rate<T: RealField + Copy>(angle: T, cmd: T, max: f64, rate: f64, tau: f64) -> T {
+    let c = |v: f64| -> T { nalgebra::convert(v) };
+    ((cmd.clamp(c(-max), c(max)) - angle) / c(tau)).clamp(c(-rate), c(rate))
 }
 
 #[cfg(test)]

@@ -21,6 +21,7 @@
 extern crate self as eom;
 
 pub mod aerodynamics;
+pub mod closed_loop;
 pub mod control;
 pub mod environment;
 pub mod error;
@@ -33,6 +34,7 @@ pub mod run;
 pub mod scenario;
 pub mod sim;
 pub mod slosh;
+pub mod stability;
 pub mod summary;
 pub mod table;
 pub mod vehicle;
@@ -40,7 +42,7 @@ pub mod vehicle;
 /// Paths that generated code uses; not part of the public API.
 #[doc(hidden)]
 pub mod __private {
-    pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, Model};
+    pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model};
     pub use nalgebra;
     pub use serde;
 }

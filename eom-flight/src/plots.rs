@@ -52,6 +52,9 @@ pub struct Series<'a> {
     pub x: &'a [f64],
     /// Ordinates.
     pub y: Vec<f64>,
+    /// Per point, a shade in [0, 1] (0: the series' colour, 1: light grey)
+    /// drawn as markers without a line (a scatter; None: a line).
+    pub shade: Option<Vec<f64>>,
 }
 
 /// One panel.
@@ -68,6 +71,9 @@ pub struct Panel<'a> {
     pub series: Vec<Series<'a>>,
     /// Draw the points as markers too (for short series such as a sweep).
     pub markers: bool,
+    /// Logarithmic abscissa: the `x` values are log₁₀ of the quantity, the
+    /// tick labels show the quantity.
+    pub log_x: bool,
 }
 
 fn register_font() {
@@ -113,6 +119,14 @@ fn tick(v: f64, span: f64) -> String {
     }
 }
 
+/// The label of a logarithmic tick at log₁₀ value `v`: the quantity with
+/// two significant digits.
+fn log_tick(v: f64) -> String {
+    let x = 10f64.powf(v);
+    let decimals = (1.0 - x.log10().floor()).max(0.0) as usize;
+    format!("{x:.decimals$}")
+}
+
 fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> Result<(), String> {
     area.fill(&WHITE).map_err(|e| e.to_string())?;
     let parts = area.split_evenly((panels.len(), 1));
@@ -133,7 +147,7 @@ fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
             .x_desc(panel.x_label)
             .y_desc(panel.y_label)
             .y_label_formatter(&|v| tick(*v, y1 - y0))
-            .x_label_formatter(&|v| tick(*v, x1 - x0))
+            .x_label_formatter(&|v| if panel.log_x { log_tick(*v) } else { tick(*v, x1 - x0) })
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .light_line_style(RGBColor(235, 235, 235))
@@ -147,6 +161,19 @@ fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
                     .filter(|(x, y)| **x >= x0 && **x <= x1 && y.is_finite())
                     .map(|(x, y)| (*x, *y))
                     .collect();
+            if let Some(shade) = &s.shade {
+                let shades: Vec<f64> =
+                    s.x.iter()
+                        .zip(&s.y)
+                        .zip(shade)
+                        .filter(|((x, y), _)| **x >= x0 && **x <= x1 && y.is_finite())
+                        .map(|(_, h)| *h)
+                        .collect();
+                chart
+                    .draw_series(pts.iter().zip(&shades).map(|(p, h)| Circle::new(*p, 3, mix(color, *h).filled())))
+                    .map_err(|e| e.to_string())?;
+                continue;
+            }
             chart
                 .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
                 .map_err(|e| e.to_string())?;
@@ -166,6 +193,13 @@ fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
         }
     }
     area.present().map_err(|e| e.to_string())
+}
+
+/// `c` mixed toward light grey by `h` in [0, 1].
+fn mix(c: RGBColor, h: f64) -> RGBColor {
+    let h = h.clamp(0.0, 1.0) * 0.85;
+    let m = |a: u8| (a as f64 + (225.0 - a as f64) * h).round() as u8;
+    RGBColor(m(c.0), m(c.1), m(c.2))
 }
 
 /// Writes `stem.png` and `stem.svg` into `dir` (through temporary files).
@@ -189,12 +223,12 @@ pub fn figure(dir: &Path, stem: &str, panels: &[Panel]) -> Result<(), FlyError> 
 }
 
 fn panel<'a>(title: String, y_label: &'a str, x_range: Option<(f64, f64)>, series: Vec<Series<'a>>) -> Panel<'a> {
-    Panel { title, x_label: "time t (s)", y_label, x_range, series, markers: false }
+    Panel { title, x_label: "time t (s)", y_label, x_range, series, markers: false, log_x: false }
 }
 
 /// The curve of column `c` of `r` against `x`.
 fn series<'a>(label: &str, x: &'a [f64], r: &CaseRun, c: &str) -> Series<'a> {
-    Series { label: label.into(), x, y: r.column(c) }
+    Series { label: label.into(), x, y: r.column(c), shade: None }
 }
 
 /// All figures of a flight.
@@ -240,7 +274,7 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
                     "Fig. 6, difference: with slosh − without".into(),
                     "Δq (rad/s)",
                     None,
-                    vec![Series { label: format!("{} − {}", b.name, a.name), x: &t, y: diff }],
+                    vec![Series { label: format!("{} − {}", b.name, a.name), x: &t, y: diff, shade: None }],
                 ),
             ],
         )?;
@@ -319,7 +353,12 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
                 let base = w.column(&format!("{plane}_{j}_0_deg"));
                 for k in 1..crate::scenario::MODEL_MODES {
                     let y = w.column(&format!("{plane}_{j}_{k}_deg")).iter().zip(&base).map(|(a, b)| a - b).collect();
-                    higher.push(Series { label: format!("{}, mode {} − mode 1", tank.name, k + 1), x: &t, y });
+                    higher.push(Series {
+                        label: format!("{}, mode {} − mode 1", tank.name, k + 1),
+                        x: &t,
+                        y,
+                        shade: None,
+                    });
                 }
             }
             panels.push(panel(
@@ -348,10 +387,15 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
                 "Δq (rad/s)",
                 None,
                 vec![
-                    Series { label: "(q_w − q_c) − (q_w,ns − q_c,ns)".into(), x: &t, y: dq.clone() },
-                    Series { label: "+5 % of peak".into(), x: &t, y: line(band) },
-                    Series { label: "−5 % of peak".into(), x: &t, y: line(-band) },
-                    Series { label: format!("end of the excitation, {end:.1} s"), x: &at_end, y: vec![-peak, peak] },
+                    Series { label: "(q_w − q_c) − (q_w,ns − q_c,ns)".into(), x: &t, y: dq.clone(), shade: None },
+                    Series { label: "+5 % of peak".into(), x: &t, y: line(band), shade: None },
+                    Series { label: "−5 % of peak".into(), x: &t, y: line(-band), shade: None },
+                    Series {
+                        label: format!("end of the excitation, {end:.1} s"),
+                        x: &at_end,
+                        y: vec![-peak, peak],
+                        shade: None,
+                    },
                 ],
             )],
         )?;
@@ -383,15 +427,15 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
             "peak |M_s,y| (N m)",
             None,
             vec![
-                Series { label: "with wind".into(), x: &z, y: peak_w },
-                Series { label: "without wind".into(), x: &z, y: peak_c },
+                Series { label: "with wind".into(), x: &z, y: peak_w, shade: None },
+                Series { label: "without wind".into(), x: &z, y: peak_c, shade: None },
             ],
         );
         let mut b = panel(
             "settling of the slosh-induced response against slosh damping".into(),
             "settling time (s)",
             None,
-            vec![Series { label: "5 % band, after the excitation".into(), x: &z, y: settle }],
+            vec![Series { label: "5 % band, after the excitation".into(), x: &z, y: settle, shade: None }],
         );
         for p in [&mut a, &mut b] {
             p.x_label = "log₁₀ of the slosh damping ratio ζ";

@@ -13,7 +13,7 @@
 //! `r_E × F` with `r_E = (X_E − X_cm, e_y, e_z)`.
 
 use crate::scenario::Propulsion;
-use nalgebra::Vector3;
+use nalgebra::{RealField, Vector3};
 
 /// Thrust of each engine, N.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -35,8 +35,8 @@ pub fn thrust(p: &Propulsion, pressure: f64) -> Thrust {
 /// The engines' force, N, in body axes, with gimbal angles `delta_p`,
 /// `delta_y` (rad) and bending slopes `slope = (s_y, s_z)` at the thrust
 /// point (rad).
-pub fn force(th: &Thrust, delta_p: f64, delta_y: f64, slope: (f64, f64)) -> Vector3<f64> {
-    let (f1, f2) = (th.main, th.control);
+pub fn force<T: RealField + Copy>(th: &Thrust, delta_p: T, delta_y: T, slope: (T, T)) -> Vector3<T> {
+    let (f1, f2): (T, T) = (nalgebra::convert(th.main), nalgebra::convert(th.control));
     Vector3::new(
         f1 + f2 * delta_p.cos() * delta_y.cos(),
         (f1 + f2) * slope.0 - f2 * delta_y.sin(),

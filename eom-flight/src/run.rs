@@ -45,7 +45,7 @@ pub fn steering(sc: &Scenario) -> Result<Steering, FlyError> {
 
 /// Flies `case` with `steering`, calling `sink` with the time, state and
 /// diagnostics (with the slosh loads if `loads`) at every output.
-fn fly_with(
+pub(crate) fn fly_with(
     sc: &Scenario,
     case: &Case,
     steering: Steering,

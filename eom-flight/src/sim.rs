@@ -26,8 +26,8 @@
 //! false` the bending modes; locked velocities are removed from the solve
 //! (the reduced system `M_ff a_f = f_f` is the constrained motion).
 
-use crate::aerodynamics::{self, AirData};
-use crate::control::{actuator_rate, attitude_error};
+use crate::aerodynamics::AirData;
+use crate::closed_loop::{Frozen, LoopOutput, LoopState, closed_loop};
 use crate::environment::atmosphere::{Air, us76};
 use crate::environment::earth::Earth;
 use crate::environment::wind::Wind;
@@ -136,6 +136,17 @@ impl Flight {
         &self.case
     }
 
+    /// The velocities held at zero (locked pendulums and bending modes), in
+    /// the model's velocity order.
+    pub fn locked(&self) -> &[bool; NV] {
+        &self.locked
+    }
+
+    /// The scenario flown.
+    pub fn scenario(&self) -> &Scenario {
+        &self.sc
+    }
+
     /// The mass-property schedule.
     pub fn schedule(&self) -> &Schedule {
         &self.schedule
@@ -169,87 +180,34 @@ impl Flight {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state".into() });
         }
-        let sc = &self.sc;
         let s = self.schedule.at(t);
         let mut d = Diagnostics { mass: s[q::TOTAL].value, ..Default::default() };
-        let x_cm = s[q::CM].value;
-        // attitude (body → NED) and velocities
-        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
-        let v_body = Vector3::new(x[U], x[U + 1], x[U + 2]);
-        let om = Vector3::new(x[U + 3], x[U + 4], x[U + 5]);
-        d.velocity_ned = att.transform_vector(&v_body);
-        let (altitude, g_ned) = self.earth.altitude_and_gravity(&Vector3::new(x[0], x[1], x[2]));
-        d.altitude = altitude;
-        d.air = us76(altitude);
-        // aerodynamics
-        d.wind_ned = self.wind.at(altitude);
-        d.wind_body = att.inverse_transform_vector(&d.wind_ned);
-        d.air_data = aerodynamics::air_data(&(v_body - d.wind_body), &d.air);
-        let a = &sc.aerodynamics;
-        let f_aero = aerodynamics::force(a, &d.air_data);
-        let r_cp = Vector3::new(a.center_of_pressure - x_cm, 0.0, 0.0);
-        // bending at the thrust point (mode shapes only with free modes)
-        let pr = &sc.propulsion;
-        let modes: &[Mode] = if self.case.elasticity { &self.modes } else { &[] };
-        let (mut e_y, mut e_z, mut s_y, mut s_z) = (0.0, 0.0, 0.0, 0.0);
-        for (i, m) in modes.iter().enumerate() {
-            e_y += x[ETA_Y + i] * m.shape(pr.position);
-            e_z += x[ETA_Z + i] * m.shape(pr.position);
-            s_y += x[ETA_Y + i] * m.slope(pr.position);
-            s_z += x[ETA_Z + i] * m.slope(pr.position);
-        }
-        d.thrust = propulsion::thrust(pr, d.air.pressure);
-        let f_eng = propulsion::force(&d.thrust, x[DELTA_P], x[DELTA_P + 1], (s_y, s_z));
-        let r_e = Vector3::new(pr.position - x_cm, e_y, e_z);
-        let coriolis = att.inverse_transform_vector(&self.earth.coriolis_ned(&d.velocity_ned));
-        let force = f_aero + f_eng + d.mass * coriolis;
-        let moment = r_cp.cross(&f_aero) + r_e.cross(&f_eng);
-        d.axial_acceleration = (f_eng.x + f_aero.x) / d.mass;
-        let mut u = LauncherInputs {
-            Fx: force.x,
-            Fy: force.y,
-            Fz: force.z,
-            Mx: moment.x,
-            My: moment.y,
-            Mz: moment.z,
-            gN: g_ned.x,
-            gE: g_ned.y,
-            gD: g_ned.z,
-            ..Default::default()
-        };
-        for (i, m) in modes.iter().enumerate() {
-            u.Qy[i] = f_eng.y * m.shape(pr.position) + f_aero.y * m.shape(a.center_of_pressure);
-            u.Qz[i] = f_eng.z * m.shape(pr.position) + f_aero.z * m.shape(a.center_of_pressure);
-        }
+        let (frozen, g_ned) = self.frozen(t, x, &s);
+        let lp = closed_loop(&self.sc, &frozen, &Self::loop_state(x), None);
+        d.altitude = frozen.altitude;
+        d.air = frozen.air;
+        d.wind_ned = frozen.wind_ned;
+        d.thrust = frozen.thrust;
+        d.command = frozen.command;
+        d.velocity_ned = lp.velocity_ned;
+        d.wind_body = lp.wind_body;
+        d.air_data = lp.air_data;
+        d.attitude_error = lp.attitude_error;
+        d.delta_cmd = lp.delta_cmd;
+        d.axial_acceleration = lp.axial_acceleration;
+        let u = Self::inputs(&lp, &g_ned);
         // model parameters and rates
         let (p, r) = self.parameters(&s, d.axial_acceleration.max(1.0));
-        // the model sees the unit quaternion (the state's drifts slowly
-        // between renormalizations, see `project`)
-        let mut qv = SVector::<f64, NQ>::from_column_slice(&x[..NQ]);
-        qv.fixed_rows_mut::<4>(3).copy_from_slice(&[att.w, att.i, att.j, att.k]);
-        let wv = SVector::<f64, NV>::from_column_slice(&x[NQ..NQ + NV]);
+        let (qv, wv) = Self::model_state(x);
         let dyn_ = Launcher::dynamics(t, &qv, &wv, &p, &r, &u);
         let acc = self.solve(&dyn_.mass, &dyn_.forces)?;
         dx[..NQ].copy_from_slice(dyn_.rates.as_slice());
         dx[NQ..NQ + NV].copy_from_slice(acc.as_slice());
-        // guidance and control
-        let v_air_ned = d.velocity_ned - d.wind_ned;
-        d.command = self.steering.command(t, &v_air_ned, g_ned.norm(), self.azimuth);
-        let qc = UnitQuaternion::from_euler_angles(0.0, d.command.theta, self.azimuth);
-        d.attitude_error = attitude_error(&qc, &att);
-        let ctl = &sc.control;
-        d.delta_cmd = [
-            -(ctl.attitude_gain * d.attitude_error.y
-                + ctl.rate_gain * (om.y - d.command.rate)
-                + ctl.integral_gain * x[INTEGRAL]),
-            -(ctl.attitude_gain * d.attitude_error.z + ctl.rate_gain * om.z + ctl.integral_gain * x[INTEGRAL + 1]),
-        ];
-        dx[INTEGRAL] = d.attitude_error.y;
-        dx[INTEGRAL + 1] = d.attitude_error.z;
-        let (max, rate) = (pr.control.max_angle_deg.to_radians(), pr.control.max_rate_deg.to_radians());
-        for k in 0..2 {
-            dx[DELTA_P + k] = actuator_rate(x[DELTA_P + k], d.delta_cmd[k], max, rate, pr.control.time_constant);
-        }
+        dx[DELTA_P..DELTA_P + 2].copy_from_slice(&lp.delta_rate);
+        dx[INTEGRAL..INTEGRAL + 2].copy_from_slice(&lp.integral_rate);
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
+        let v_body = Vector3::new(x[U], x[U + 1], x[U + 2]);
+        let om = Vector3::new(x[U + 3], x[U + 4], x[U + 5]);
         if slosh_loads {
             let body = BodyMotion {
                 velocity: v_body,
@@ -289,6 +247,81 @@ impl Flight {
             d.slosh = slosh::loads(bobs, &body, !self.case.slosh);
         }
         Ok(d)
+    }
+
+    /// What the loop holds fixed at `(t, x)` ([`Frozen`]), and gravity,
+    /// m/s², NED. `s` is the schedule at `t`.
+    pub fn frozen(&self, t: f64, x: &[f64], s: &[Rated]) -> (Frozen, Vector3<f64>) {
+        let (altitude, g_ned) = self.earth.altitude_and_gravity(&Vector3::new(x[0], x[1], x[2]));
+        let air = us76(altitude);
+        let wind_ned = self.wind.at(altitude);
+        let x_cm = s[q::CM].value;
+        let (pr, a) = (&self.sc.propulsion, &self.sc.aerodynamics);
+        let mut f = Frozen {
+            x_cm,
+            mass: s[q::TOTAL].value,
+            air,
+            wind_ned,
+            earth: self.earth,
+            thrust: propulsion::thrust(pr, air.pressure),
+            command: PitchCommand::default(),
+            azimuth: self.azimuth,
+            shape_thrust: [0.0; MODEL_BENDING],
+            slope_thrust: [0.0; MODEL_BENDING],
+            shape_cp: [0.0; MODEL_BENDING],
+            altitude,
+        };
+        if self.case.elasticity {
+            for (b, m) in self.modes.iter().enumerate() {
+                f.shape_thrust[b] = m.shape(pr.position);
+                f.slope_thrust[b] = m.slope(pr.position);
+                f.shape_cp[b] = m.shape(a.center_of_pressure);
+            }
+        }
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
+        let v_air_ned = att.transform_vector(&Vector3::new(x[U], x[U + 1], x[U + 2])) - wind_ned;
+        f.command = self.steering.command(t, &v_air_ned, g_ned.norm(), self.azimuth);
+        (f, g_ned)
+    }
+
+    /// The loop's part of the flight state `x`.
+    pub fn loop_state(x: &[f64]) -> LoopState<f64> {
+        LoopState {
+            attitude: Quaternion::new(x[3], x[4], x[5], x[6]),
+            velocity: Vector3::new(x[U], x[U + 1], x[U + 2]),
+            omega: Vector3::new(x[U + 3], x[U + 4], x[U + 5]),
+            eta_y: std::array::from_fn(|b| x[ETA_Y + b]),
+            eta_z: std::array::from_fn(|b| x[ETA_Z + b]),
+            delta: [x[DELTA_P], x[DELTA_P + 1]],
+            integral: [x[INTEGRAL], x[INTEGRAL + 1]],
+        }
+    }
+
+    /// The model's inputs from the loop's output and gravity `g_ned`.
+    pub fn inputs(lp: &LoopOutput<f64>, g_ned: &Vector3<f64>) -> LauncherInputs {
+        LauncherInputs {
+            Fx: lp.force.x,
+            Fy: lp.force.y,
+            Fz: lp.force.z,
+            Mx: lp.moment.x,
+            My: lp.moment.y,
+            Mz: lp.moment.z,
+            gN: g_ned.x,
+            gE: g_ned.y,
+            gD: g_ned.z,
+            Qy: lp.modal_y,
+            Qz: lp.modal_z,
+        }
+    }
+
+    /// The launcher model's coordinates and velocities from the flight
+    /// state; the model sees the unit quaternion (the state's drifts slowly
+    /// between renormalizations, see `project`).
+    pub fn model_state(x: &[f64]) -> (SVector<f64, NQ>, SVector<f64, NV>) {
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
+        let mut qv = SVector::<f64, NQ>::from_column_slice(&x[..NQ]);
+        qv.fixed_rows_mut::<4>(3).copy_from_slice(&[att.w, att.i, att.j, att.k]);
+        (qv, SVector::<f64, NV>::from_column_slice(&x[NQ..NQ + NV]))
     }
 
     /// The model's parameters and rates from the schedule, with the slosh
@@ -343,7 +376,7 @@ impl Flight {
     /// rows and columns are replaced by those of the identity and their
     /// forces by zero, so that the free accelerations solve `M_ff a_f = f_f`
     /// exactly (the constrained motion), with the model's own elimination.
-    fn solve(&self, m: &SMatrix<f64, NV, NV>, f: &SVector<f64, NV>) -> Result<SVector<f64, NV>, EvalError> {
+    pub fn solve(&self, m: &SMatrix<f64, NV, NV>, f: &SVector<f64, NV>) -> Result<SVector<f64, NV>, EvalError> {
         let (mut m, mut f) = (*m, *f);
         for (i, &l) in self.locked.iter().enumerate() {
             if l {

@@ -1,31 +1,36 @@
 //! Piecewise-linear tables: the aerodynamic coefficients against Mach, the
 //! wind against altitude, the pitch-rate programme against time.
 
+use nalgebra::RealField;
+
 /// Where `x` falls among `n` increasing keys `key(0) < key(1) < …`: `(i, s)`
 /// such that the interpolated value is `(1 − s) y_i + s y_{i+1}`; outside the
 /// keys the end value holds (`s = 0` at index 0 or `n − 1`). `n ≥ 1`.
-pub fn locate(n: usize, key: impl Fn(usize) -> f64, x: f64) -> (usize, f64) {
+/// Generic in the scalar so that dual numbers carry `∂s/∂x` through.
+pub fn locate<T: RealField + Copy>(n: usize, key: impl Fn(usize) -> f64, x: T) -> (usize, T) {
+    let k = |i: usize| -> T { nalgebra::convert(key(i)) };
     // i = the number of keys ≤ x, by bisection
     let (mut i, mut hi) = (0, n);
     while i < hi {
         let mid = (i + hi) / 2;
-        if key(mid) <= x { i = mid + 1 } else { hi = mid }
+        if k(mid) <= x { i = mid + 1 } else { hi = mid }
     }
     if i == 0 {
-        (0, 0.0)
+        (0, T::zero())
     } else if i == n {
-        (n - 1, 0.0)
+        (n - 1, T::zero())
     } else {
-        let (a, b) = (key(i - 1), key(i));
+        let (a, b) = (k(i - 1), k(i));
         (i - 1, (x - a) / (b - a))
     }
 }
 
 /// `ys` interpolated linearly at `x` in the increasing `xs`, constant beyond
 /// its ends.
-pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+pub fn interp<T: RealField + Copy>(xs: &[f64], ys: &[f64], x: T) -> T {
     let (i, s) = locate(xs.len(), |k| xs[k], x);
-    if s == 0.0 { ys[i] } else { ys[i] + s * (ys[i + 1] - ys[i]) }
+    let y = |k: usize| -> T { nalgebra::convert(ys[k]) };
+    if i + 1 < ys.len() { y(i) + s * (y(i + 1) - y(i)) } else { y(i) }
 }
 
 #[cfg(test)]

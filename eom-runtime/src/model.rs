@@ -42,6 +42,27 @@ pub struct Dynamics<const NQ: usize, const NV: usize> {
     pub margin: f64,
 }
 
+/// The un-solved parts of the Jacobians of `der(x) = F(x, u, t)`, `x = (q,
+/// w)`, at given accelerations `a` (see `linearize` of a generated model):
+/// `∂(B w)/∂x`, `∂(B w)/∂u` and the right sides
+/// `g_k = ∂f/∂x_k − (∂M/∂x_k) a`, `∂f/∂u_j − (∂M/∂u_j) a`.
+///
+/// With `a = M⁻¹ f` the acceleration Jacobians are `M⁻¹ g`. A caller that
+/// constrains some velocities (their accelerations held at zero, `a` the
+/// constrained solution) gets the constrained Jacobians from the free rows:
+/// `∂a_f/∂x = M_ff⁻¹ g_f`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JacobianTerms<const NQ: usize, const NV: usize, const N: usize, const NU: usize> {
+    /// `∂(B w)/∂x`, `NQ × N`.
+    pub rates_x: SMatrix<f64, NQ, N>,
+    /// `∂(B w)/∂u`, `NQ × NU`.
+    pub rates_u: SMatrix<f64, NQ, NU>,
+    /// `∂f/∂x − (∂M/∂x) a`, `NV × N` (column k: state component k).
+    pub accel_x: SMatrix<f64, NV, N>,
+    /// `∂f/∂u − (∂M/∂u) a`, `NV × NU`.
+    pub accel_u: SMatrix<f64, NV, NU>,
+}
+
 /// Equations of motion `der(q) = B(q,t) w`, `M(q,t) der(w) = f(q,w,t,p,u)`
 /// with `NQ` coordinates and `NV` velocities, as emitted by `eom::model!`.
 ///

@@ -322,50 +322,66 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     let zero = |e: ExprId| eq.model.pool.is_zero(e);
     let outputs = jac.outputs();
     let mut sets = Vec::new();
-    // Rows of the kinematics.
+    let mut set = |idx: usize, target: TokenStream| {
+        if !zero(outputs[idx]) {
+            let v = &outs[idx];
+            sets.push(quote!(#target = #v;));
+        }
+    };
     for i in 0..nq {
         for k in 0..n {
-            let idx = i * n + k;
-            if !zero(outputs[idx]) {
-                let v = &outs[idx];
-                sets.push(quote!(ja[(#i, #k)] = #v;));
-            }
+            set(i * n + k, quote!(j.rates_x[(#i, #k)]));
         }
-        for j in 0..nu {
-            let idx = nq * n + i * nu + j;
-            if !zero(outputs[idx]) {
-                let v = &outs[idx];
-                sets.push(quote!(jb[(#i, #j)] = #v;));
-            }
+        for c in 0..nu {
+            set(nq * n + i * nu + c, quote!(j.rates_u[(#i, #c)]));
         }
     }
-    // Rows of the accelerations: one solve per non-zero column.
     let base_x = nq * n + nq * nu;
     let base_u = base_x + nv * n;
-    let mut column = |base: usize, width: usize, k: usize, target: &TokenStream, col: usize| {
-        let idx: Vec<usize> = (0..nv).map(|i| base + i * width + k).collect();
-        if idx.iter().all(|&x| zero(outputs[x])) {
-            return;
+    for i in 0..nv {
+        for k in 0..n {
+            set(base_x + i * n + k, quote!(j.accel_x[(#i, #k)]));
         }
-        let vals = idx.iter().map(|&x| &outs[x]);
-        sets.push(quote! {
-            let g = #pr::nalgebra::SVector::<f64, #nv>::from([#(#vals),*]);
-            let s = chol.solve(&g);
-            for i in 0..#nv { #target[(#nq + i, #col)] = s[i]; }
-        });
-    };
-    for k in 0..n {
-        column(base_x, n, k, &quote!(ja), k);
+        for c in 0..nu {
+            set(base_u + i * nu + c, quote!(j.accel_u[(#i, #c)]));
+        }
     }
-    for j in 0..nu {
-        column(base_u, nu, j, &quote!(jb), j);
-    }
+    // The acceleration columns that are not zero by structure: one solve each.
+    let nonzero = |base: usize, width: usize, k: usize| (0..nv).any(|i| !zero(outputs[base + i * width + k]));
+    let cols_x: Vec<usize> = (0..n).filter(|&k| nonzero(base_x, n, k)).collect();
+    let cols_u: Vec<usize> = (0..nu).filter(|&c| nonzero(base_u, nu, c)).collect();
     let input_names = eq.model.inputs.elements.iter().map(|e| e.name.as_str());
+    let terms = quote!(#pr::JacobianTerms<#nq, #nv, #n, #nu>);
+    let terms_new = quote!(#pr::JacobianTerms::<#nq, #nv, #n, #nu>);
     quote! {
         /// Number of inputs (flattened, in declaration order).
         pub const NU: usize = #nu;
         /// Input names, in the column order of the `B` of [`Self::linearize`].
         pub const INPUTS: [&'static str; #nu] = [#(#input_names),*];
+        /// The un-solved Jacobian terms at the accelerations `a` (see
+        /// the runtime's `JacobianTerms`): `∂(B w)/∂x`, `∂(B w)/∂u` and
+        /// `∂f/∂x − (∂M/∂x) a`, `∂f/∂u − (∂M/∂u) a`, from the symbolic
+        /// partials.
+        #[allow(unused_variables, unused_mut, clippy::all)]
+        pub fn jacobian_terms(
+            t: f64,
+            q: &#pr::nalgebra::SVector<f64, #nq>,
+            w: &#pr::nalgebra::SVector<f64, #nv>,
+            p: &#pn,
+            r: &#rn,
+            u: &#un,
+            a: &#pr::nalgebra::SVector<f64, #nv>,
+        ) -> #terms {
+            #body
+            let mut j = #terms_new {
+                rates_x: #pr::nalgebra::SMatrix::zeros(),
+                rates_u: #pr::nalgebra::SMatrix::zeros(),
+                accel_x: #pr::nalgebra::SMatrix::zeros(),
+                accel_u: #pr::nalgebra::SMatrix::zeros(),
+            };
+            #(#sets)*
+            j
+        }
         /// The Jacobians `A = ∂F/∂x` (`(nq+nv)²`) and `B = ∂F/∂u` of
         /// `der(x) = F(x, u, t)`, `x = (q, w)`, from the symbolic partials of
         /// `B w`, `f` and `M` (one Cholesky factorization of `M`).
@@ -381,10 +397,19 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
             let d = <#mn as #pr::Model<#nq, #nv>>::dynamics(t, q, w, p, r, u);
             let chol = #pr::Cholesky::new(d.mass)?;
             let a = chol.solve(&d.forces);
-            #body
+            let j = Self::jacobian_terms(t, q, w, p, r, u, &a);
             let mut ja = #pr::nalgebra::SMatrix::<f64, #n, #n>::zeros();
             let mut jb = #pr::nalgebra::SMatrix::<f64, #n, #nu>::zeros();
-            #(#sets)*
+            ja.fixed_rows_mut::<#nq>(0).copy_from(&j.rates_x);
+            jb.fixed_rows_mut::<#nq>(0).copy_from(&j.rates_u);
+            for k in [#(#cols_x),*] {
+                let s = chol.solve(&j.accel_x.column(k).into_owned());
+                ja.fixed_view_mut::<#nv, 1>(#nq, k).copy_from(&s);
+            }
+            for c in [#(#cols_u),*] {
+                let s = chol.solve(&j.accel_u.column(c).into_owned());
+                jb.fixed_view_mut::<#nv, 1>(#nq, c).copy_from(&s);
+            }
             Ok((ja, jb))
         }
     }

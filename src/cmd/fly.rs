@@ -1,6 +1,6 @@
 //! `eom fly`: flies the paper's launcher or a scenario file.
 
-use super::{Fail, emit, read};
+use super::{Fail, emit};
 use std::path::Path;
 
 /// `eom fly`: checks the scenario (exit 2 naming every bad key), flies its
@@ -9,19 +9,8 @@ use std::path::Path;
 pub fn run(scenario: Option<&Path>, out: &Path, quiet: bool) -> Result<(), Fail> {
     use eom::flight::error::FlyError;
     use eom::flight::run::fly;
-    use eom::flight::scenario::Scenario;
     use eom::flight::summary::table;
-    let text = match scenario {
-        Some(p) => read(p)?,
-        None => eom::flight::PAPER_SCENARIO.to_string(),
-    };
-    let name = scenario.map(|p| p.display().to_string()).unwrap_or_else(|| "paper-launcher.toml (built in)".into());
-    let sc = Scenario::from_toml(&text).map_err(|errs| {
-        Fail(
-            2,
-            format!("{name}: bad scenario:\n{}", errs.iter().map(|e| format!("  {e}")).collect::<Vec<_>>().join("\n")),
-        )
-    })?;
+    let sc = super::scenario(scenario)?;
     // the flights in order: the cases, then two per damping ratio of the sweep
     let mut names: Vec<String> = sc.cases.iter().map(|c| c.name.clone()).collect();
     for z in sc.sweep.iter().flat_map(|s| s.slosh_damping.iter()) {

@@ -5,6 +5,7 @@ pub mod derive;
 pub mod eval;
 pub mod fly;
 pub mod simulate;
+pub mod stability;
 pub mod tank;
 
 use eom::interp::Interpreter;
@@ -30,4 +31,20 @@ pub fn load(model: &Path) -> Result<Interpreter, Fail> {
 /// Reads a text file (exit 2 naming it).
 pub fn read(path: &Path) -> Result<String, Fail> {
     std::fs::read_to_string(path).map_err(|e| Fail(2, format!("cannot read `{}`: {e}", path.display())))
+}
+
+/// Reads and checks a scenario file, or the built-in paper scenario (exit
+/// 2 naming every bad key).
+pub fn scenario(path: Option<&Path>) -> Result<eom::flight::scenario::Scenario, Fail> {
+    let text = match path {
+        Some(p) => read(p)?,
+        None => eom::flight::PAPER_SCENARIO.to_string(),
+    };
+    let name = path.map(|p| p.display().to_string()).unwrap_or_else(|| "paper-launcher.toml (built in)".into());
+    eom::flight::scenario::Scenario::from_toml(&text).map_err(|errs| {
+        Fail(
+            2,
+            format!("{name}: bad scenario:\n{}", errs.iter().map(|e| format!("  {e}")).collect::<Vec<_>>().join("\n")),
+        )
+    })
 }

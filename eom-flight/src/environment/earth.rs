@@ -9,7 +9,7 @@
 //! centrifugal) and the Coriolis acceleration `−2 Ω × v` ([`Earth::coriolis_ned`]),
 //! both applied at the vehicle's centre of mass.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, RealField, Vector3};
 
 /// Semi-major axis, m.
 pub const A: f64 = 6_378_137.0;
@@ -118,9 +118,10 @@ impl Earth {
 
     /// The Coriolis acceleration `−2 Ω × v`, m/s², for a velocity `v` in
     /// NED components relative to the Earth.
-    pub fn coriolis_ned(&self, v: &Vector3<f64>) -> Vector3<f64> {
-        let w = self.ned * Vector3::new(0.0, 0.0, OMEGA);
-        -2.0 * w.cross(v)
+    /// (Generic in the scalar, for the frozen-time linearization.)
+    pub fn coriolis_ned<T: RealField + Copy>(&self, v: &Vector3<T>) -> Vector3<T> {
+        let w = (self.ned * Vector3::new(0.0, 0.0, OMEGA)).cast::<T>();
+        -(w.cross(v) * nalgebra::convert::<f64, T>(2.0))
     }
 }
 
