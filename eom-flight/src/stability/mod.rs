@@ -149,11 +149,15 @@ pub fn analyse(flight: &Flight, t: f64, x: &[f64], qbar: f64) -> Result<(Point, 
     Ok((Point { time: t, qbar, planes }, l))
 }
 
-/// The slosh and bending modes of an open loop, as margin bands.
-pub fn bands(open: &[Mode]) -> Vec<(String, f64)> {
+/// The slosh and bending modes of an open loop, as resonance bands.
+pub fn bands(open: &[Mode]) -> Vec<response::Band> {
     open.iter()
-        .filter(|m| m.label.starts_with("slosh") || m.label.starts_with("bending"))
-        .map(|m| (m.label.clone(), m.frequency_hz))
+        .filter(|m| (m.label.starts_with("slosh") || m.label.starts_with("bending")) && m.eigenvalue.im > 0.0)
+        .map(|m| response::Band {
+            label: m.label.clone(),
+            frequency_hz: m.eigenvalue.im / (2.0 * std::f64::consts::PI),
+            damping: m.damping,
+        })
         .collect()
 }
 

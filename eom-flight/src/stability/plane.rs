@@ -77,6 +77,9 @@ pub struct PlaneSystem {
     pub input: DVector<f64>,
     /// `c`.
     pub output: RowDVector<f64>,
+    /// The map of plane states to flight-state perturbations, `δx = E z`
+    /// (`NX × n`; the attitude through `δq = ½ q₀ ⊗ (0, φ)`).
+    pub embed: DMatrix<f64>,
     /// Index of the integrated attitude error among the states (the
     /// controller, left out of the open loop).
     pub controller: usize,
@@ -179,6 +182,7 @@ pub fn plane_system(lin: &Linearization, flight: &Flight, x: &[f64], plane: Plan
         broken: &r * &lin.broken * &e,
         input: &r * lin.input.column(k),
         output: lin.output.row(k) * &e,
+        embed: e,
         names,
         groups,
         controller,

@@ -14,12 +14,18 @@
 //!   the highest phase crossover below the gain crossover (the gain
 //!   reduction the loop tolerates: the vehicle is aerodynamically
 //!   unstable); the high-frequency one is `−20 log |L|` at the lowest phase
-//!   crossover above it outside every slosh and bending band.
-//! * Each slosh and bending mode of the open loop has a band `[f/1.25,
-//!   1.25 f]`. Its peak is the largest `|L|` there. A peak below 0 dB is
-//!   gain-stabilized (margin: the attenuation, dB); one above is
-//!   phase-stabilized (margin: the phase's distance from −180° at the peak,
-//!   deg), as in launcher control design.
+//!   crossover above it and below the lowest slosh or bending band (above,
+//!   crossings belong to the modes' peaks).
+//!   The rigid loop here (PD law on a first-order actuator) approaches
+//!   −180° from above at high frequency without crossing it: with no such
+//!   crossing the high-frequency margin is reported as none.
+//! * Each slosh and bending mode of the open loop (eigenvalue `λ`, damped
+//!   frequency `f_d = Im λ/2π`, damping `ζ`) has a resonance band `f_d (1 ±
+//!   w)`, `w = max(2ζ, 1 %)` (twice the half-power half-width). Its peak is
+//!   the largest `|L|` in the band. A peak below 0 dB is gain-stabilized
+//!   (margin: the attenuation, dB); one above is phase-stabilized (margin:
+//!   the phase's distance from −180° at the peak, deg), as in launcher
+//!   control design.
 
 use super::modes::decompose;
 use super::plane::PlaneSystem;
@@ -173,13 +179,37 @@ fn refine(g: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     (a * b).sqrt()
 }
 
-/// The margins of `l` on the grid `r`, with `bands` the labelled slosh and
-/// bending modes `(label, frequency Hz)` of the open loop.
-pub fn margins(l: &LoopTransfer, r: &Response, bands: &[(String, f64)]) -> Margins {
+/// A slosh or bending mode's resonance band (see the module documentation).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Band {
+    /// The open-loop mode's label.
+    pub label: String,
+    /// Damped frequency `Im λ / 2π`, Hz.
+    pub frequency_hz: f64,
+    /// Damping ratio.
+    pub damping: f64,
+}
+
+impl Band {
+    /// The band's ends, Hz.
+    pub fn ends(&self) -> (f64, f64) {
+        let w = (2.0 * self.damping.abs()).max(0.01);
+        (self.frequency_hz * (1.0 - w), self.frequency_hz * (1.0 + w))
+    }
+}
+
+/// The margins of `l` on the grid `r`, with `bands` the slosh and bending
+/// modes of the open loop.
+pub fn margins(l: &LoopTransfer, r: &Response, bands: &[Band]) -> Margins {
     let f = &r.frequency_hz;
     let n = f.len();
     let mut m = Margins::default();
-    let in_band = |x: f64| bands.iter().any(|(_, fb)| x > fb / 1.25 && x < fb * 1.25);
+    let in_band = |x: f64| {
+        bands.iter().any(|b| {
+            let (lo, hi) = b.ends();
+            x > lo && x < hi
+        })
+    };
     // gain crossovers (|L| falling through 1)
     let gain = |x: f64| db(l.at(x));
     let cross = (1..n).find(|&i| r.gain_db[i - 1] > 0.0 && r.gain_db[i] <= 0.0);
@@ -205,31 +235,39 @@ pub fn margins(l: &LoopTransfer, r: &Response, bands: &[(String, f64)]) -> Margi
             m.low_gain_margin_db = Some(gain(fl));
             m.low_gain_margin_hz = Some(fl);
         }
-        if let Some(&fh) = phase_cross.iter().find(|&&x| x > fc && !in_band(x)) {
+        // the rigid loop's: below the lowest slosh or bending band
+        let first_band = bands.iter().map(|b| b.ends().0).fold(f64::INFINITY, f64::min);
+        if let Some(&fh) = phase_cross.iter().find(|&&x| x > fc && x < first_band && !in_band(x)) {
             m.high_gain_margin_db = Some(-gain(fh));
             m.high_gain_margin_hz = Some(fh);
         }
     }
-    for (label, fb) in bands {
-        let (lo, hi) = (fb / 1.25, fb * 1.25);
-        let Some(i) =
-            (0..n).filter(|&i| f[i] >= lo && f[i] <= hi).max_by(|&a, &b| r.gain_db[a].total_cmp(&r.gain_db[b]))
-        else {
+    for b in bands {
+        let (lo, hi) = b.ends();
+        let fs = grid(lo, hi, 101);
+        let Some(i) = (0..fs.len()).max_by(|&x, &y| gain(fs[x]).total_cmp(&gain(fs[y]))) else {
             continue;
         };
-        // golden-section refinement of the peak between the neighbours
-        let (mut a, mut b) = (f[i.saturating_sub(1)], f[(i + 1).min(n - 1)]);
+        // golden-section refinement between the neighbours
+        let (mut a, mut c) = (fs[i.saturating_sub(1)], fs[(i + 1).min(fs.len() - 1)]);
         let phi = 0.5 * (5f64.sqrt() - 1.0);
         for _ in 0..60 {
-            let (x1, x2) = (b - phi * (b - a), a + phi * (b - a));
-            if gain(x1) > gain(x2) { b = x2 } else { a = x1 }
+            let (x1, x2) = (c - phi * (c - a), a + phi * (c - a));
+            if gain(x1) > gain(x2) { c = x2 } else { a = x1 }
         }
-        let fp = 0.5 * (a + b);
+        let fp = 0.5 * (a + c);
         let v = l.at(fp);
         let (g, p) = (db(v), wrapped(v));
         let (stabilization, margin) =
             if g < 0.0 { (Stabilization::Gain, -g) } else { (Stabilization::Phase, from_critical(p).abs()) };
-        m.peaks.push(Peak { label: label.clone(), frequency_hz: fp, gain_db: g, phase_deg: p, stabilization, margin });
+        m.peaks.push(Peak {
+            label: b.label.clone(),
+            frequency_hz: fp,
+            gain_db: g,
+            phase_deg: p,
+            stabilization,
+            margin,
+        });
     }
     m
 }
