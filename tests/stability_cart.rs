@@ -126,10 +126,10 @@ fn loop_transfer_and_margins_match_the_hand_transfer_function() {
     let freqs = grid(0.01, 10.0, 800);
     let r = response(&l, &freqs);
     let m = margins(&l, &r, &[]);
-    let (mut lo, mut hi) = (0.01, 10.0);
+    let (mut lo, mut hi) = (0.01f64, 10.0f64);
     // |L| falls through 1 once here (PD on a double integrator with a notch)
     for _ in 0..100 {
-        let mid = (lo * hi as f64).sqrt();
+        let mid = (lo * hi).sqrt();
         if hand(mid).norm() > 1.0 { lo = mid } else { hi = mid }
     }
     let fc = (lo * hi).sqrt();

@@ -32,7 +32,7 @@ use plotters::prelude::*;
 use std::path::Path;
 
 const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-const COLORS: [RGBColor; 8] = [
+const COLORS: [RGBColor; 14] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -41,6 +41,12 @@ const COLORS: [RGBColor; 8] = [
     RGBColor(23, 190, 207),
     RGBColor(140, 86, 75),
     RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(227, 119, 194),
+    RGBColor(0, 0, 0),
+    RGBColor(0, 80, 40),
+    RGBColor(120, 0, 60),
+    RGBColor(0, 0, 140),
 ];
 const LEGEND_WIDTH: u32 = 250;
 

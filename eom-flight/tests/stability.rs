@@ -379,8 +379,12 @@ fn pole_residue_loop_matches_the_direct_solve() {
 
 /// The pitch and yaw planes decouple at first order about the planar
 /// nominal: the closed-loop eigenvalues of the two planes together (the
-/// whole Jacobian restricted to both planes' states) are those of each plane
-/// alone.
+/// whole Jacobian restricted to both planes' states, Coriolis and the
+/// nominal slosh angles coupling them) are those of each plane alone. The
+/// axisymmetric vehicle's pitch and yaw modes are near-degenerate pairs: the
+/// Coriolis force turns the two lateral drift modes (equal real roots,
+/// −0.018 /s at max q) into a pair rotating at the Earth's rate, so each
+/// eigenvalue must lie within 1e-4 of its magnitude or 2 Ω_⊕ of its match.
 #[test]
 fn planes_decouple_about_the_planar_nominal() {
     let (case, nom) = &nominals()[0];
@@ -391,4 +395,22 @@ fn planes_decouple_about_the_planar_nominal() {
     let coupling = eom_flight::stability::plane::cross_coupling(&lin, &f, &x0);
     eprintln!("cross-plane coupling {coupling:e}");
     assert!(coupling < 1e-4, "cross-plane coupling {coupling}");
+    // every eigenvalue of the joint system is one of a plane's, and back
+    let joint = eom_flight::stability::modes::decompose(&eom_flight::stability::plane::joint_closed(&lin, &f, &x0))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0;
+    let mut apart = Vec::new();
+    for plane in [Plane::Pitch, Plane::Yaw] {
+        let sys = plane_system(&lin, &f, &x0, plane);
+        apart.extend(eom_flight::stability::modes::decompose(&sys.closed).unwrap_or_else(|e| panic!("{e}")).0);
+    }
+    assert_eq!(joint.len(), apart.len());
+    // distance in units of the allowance max(1e-4 |λ|, 2 Ω_⊕)
+    let earth_rate = 7.292_115e-5;
+    let near = |a: &nalgebra::Complex<f64>, set: &[nalgebra::Complex<f64>]| {
+        set.iter().map(|b| (a - b).norm()).fold(f64::INFINITY, f64::min) / (1e-4 * a.norm()).max(2.0 * earth_rate)
+    };
+    let worst = joint.iter().map(|l| near(l, &apart)).chain(apart.iter().map(|l| near(l, &joint))).fold(0.0, f64::max);
+    eprintln!("joint against apart: worst distance {worst:.3} of the allowance");
+    assert!(worst < 1.0, "{worst}");
 }

@@ -180,6 +180,6 @@ mod tests {
         // by 2 Ω sin φ v_E, and not at all at the equator
         let east = earth.coriolis_ned(&Vector3::new(0.0, 100.0, 0.0));
         assert!((east[0] + 2.0 * OMEGA * 0.6f64.sin() * 100.0).abs() < 1e-12, "{east:?}");
-        assert!(Earth::at(0.0).coriolis_ned(&Vector3::new(0.0, 100.0, -50.0))[0].abs() < 1e-18);
+        assert!(Earth::at(0.0).coriolis_ned(&Vector3::new(0.0, 100.0, -50.0f64))[0].abs() < 1e-18);
     }
 }

@@ -1,7 +1,7 @@
 //! The figures of a stability analysis (PNG and SVG, [`crate::plots`]):
 //!
-//! * `mode_map`: natural frequency of every closed-loop pitch-plane mode
-//!   against time, one marker series per labelled mode, the marker's shade
+//! * `mode_map`: natural frequency of every oscillatory closed-loop
+//!   pitch-plane mode against time, one marker series per labelled mode, the marker's shade
 //!   its damping ratio (dark: ζ ≤ 0.5 %, light: ζ ≥ 20 %), for both
 //!   configurations;
 //! * `damping`: damping ratio of the closed-loop slosh and bending modes
@@ -27,7 +27,8 @@ fn families(c: &ConfigRun, keep: &dyn Fn(&str) -> bool) -> Vec<Family> {
         let pitch = &p.planes[0];
         let mut seen: Vec<(String, usize)> = Vec::new();
         for m in &pitch.closed {
-            if !keep(&m.label) {
+            // oscillatory modes only (the real ones: drift, integrator, actuator lag)
+            if !keep(&m.label) || m.eigenvalue.im <= 0.0 {
                 continue;
             }
             let rank = seen.iter().filter(|(l, _)| *l == m.label).count();
@@ -160,11 +161,11 @@ pub fn all(dir: &Path, report: &Report) -> Result<(), FlyError> {
             .iter()
             .map(|(n, _, m)| {
                 format!(
-                    "{n}: PM {} at {} Hz, GM {} / {} dB",
+                    "{n} PM {} at {} Hz, GM {} dB{}",
                     m.phase_margin_deg.map(|v| format!("{v:.1}°")).unwrap_or("–".into()),
-                    m.crossover_hz.map(|v| format!("{v:.3}")).unwrap_or("–".into()),
+                    m.crossover_hz.map(|v| format!("{v:.2}")).unwrap_or("–".into()),
                     m.low_gain_margin_db.map(|v| format!("{v:.1}")).unwrap_or("–".into()),
-                    m.high_gain_margin_db.map(|v| format!("{v:.1}")).unwrap_or("–".into()),
+                    m.high_gain_margin_db.map(|v| format!(" / {v:.1}")).unwrap_or_default(),
                 )
             })
             .collect::<Vec<_>>()
@@ -198,7 +199,7 @@ pub fn all(dir: &Path, report: &Report) -> Result<(), FlyError> {
             dir,
             &format!("nichols_{}", c.name),
             &[panel(
-                format!("Nichols chart of the pitch loop, {} (t = {:.1} s) — {margins_text}", c.name, c.time_s),
+                format!("Nichols, {} (t = {:.1} s): {margins_text}", c.name, c.time_s),
                 "phase ∠L (deg)",
                 "gain |L| (dB)",
                 ns,

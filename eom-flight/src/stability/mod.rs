@@ -49,9 +49,11 @@ pub fn configurations() -> Vec<(&'static str, Case)> {
 }
 
 /// Frequency grid of the responses: 0.01 Hz to 30 Hz (ten times the first
-/// bending frequency), 1200 points.
+/// bending frequency), 4000 points (a step of 0.2 %: a few points across
+/// the half-power width of a 1 % damped peak; the peaks themselves are
+/// refined off the grid).
 pub fn frequencies() -> Vec<f64> {
-    grid(0.01, 30.0, 1200)
+    grid(0.01, 30.0, 4000)
 }
 
 /// A nominal flight's states at the output times.

@@ -189,6 +189,16 @@ pub fn plane_system(lin: &Linearization, flight: &Flight, x: &[f64], plane: Plan
     }
 }
 
+/// Both planes' states together (pitch first, then yaw): the closed-loop
+/// matrix with the cross-plane terms kept.
+pub fn joint_closed(lin: &Linearization, flight: &Flight, x: &[f64]) -> DMatrix<f64> {
+    let (_, mut sp, _) = slots(flight, Plane::Pitch);
+    let (_, sy, _) = slots(flight, Plane::Yaw);
+    sp.extend(sy);
+    let (e, r) = maps(x, &sp);
+    &r * &lin.closed * &e
+}
+
 /// The largest entry of the Jacobian coupling the two planes (pitch rows
 /// from yaw columns and back), relative to the largest in-plane entry, both
 /// in the planes' own units.

@@ -21,7 +21,8 @@
 //!   crossing the high-frequency margin is reported as none.
 //! * Each slosh and bending mode of the open loop (eigenvalue `λ`, damped
 //!   frequency `f_d = Im λ/2π`, damping `ζ`) has a resonance band `f_d (1 ±
-//!   w)`, `w = max(2ζ, 1 %)` (twice the half-power half-width). Its peak is
+//!   w)`, `w = 2ζ` (twice the half-power half-width) kept within 1 % and
+//!   10 %; modes closer than that share their peak. Its peak is
 //!   the largest `|L|` in the band. A peak below 0 dB is gain-stabilized
 //!   (margin: the attenuation, dB); one above is phase-stabilized (margin:
 //!   the phase's distance from −180° at the peak, deg), as in launcher
@@ -193,7 +194,7 @@ pub struct Band {
 impl Band {
     /// The band's ends, Hz.
     pub fn ends(&self) -> (f64, f64) {
-        let w = (2.0 * self.damping.abs()).max(0.01);
+        let w = (2.0 * self.damping.abs()).clamp(0.01, 0.1);
         (self.frequency_hz * (1.0 - w), self.frequency_hz * (1.0 + w))
     }
 }
