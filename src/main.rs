@@ -1,5 +1,6 @@
 //! The `eom` command: derive, evaluate and simulate model files, fly the
-//! paper's launcher, and the tank model; one module per subcommand (`cmd`).
+//! paper's launcher, analyse its stability, and the tank model; one module
+//! per subcommand (`cmd`).
 
 mod cmd;
 
@@ -10,7 +11,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "eom", version, about = "Equations of motion from energies: derive, evaluate, simulate")]
+#[command(
+    name = "eom",
+    version,
+    about = "Equations of motion from energies: derive, evaluate and simulate model files; fly the paper's launcher, analyse its stability; tank pendulum models",
+    after_help = "Exit status: 0 success; 2 bad input (model, state, scenario, option or output path: every problem listed, up to 200 lines); 1 a numerical or runtime failure (what, when, and the state)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -75,6 +81,7 @@ enum Command {
         quiet: bool,
     },
     /// The equivalent pendulum model of a cylindrical tank (the paper's Eq. 1).
+    #[command(allow_negative_numbers = true)]
     Tank {
         /// Tank diameter, m.
         #[arg(long)]
@@ -99,6 +106,7 @@ enum Command {
         json: bool,
     },
     /// Integrate a model file from a state (interpreted, no Rust needed).
+    #[command(allow_negative_numbers = true)]
     Simulate {
         /// Model file (*.eom).
         model: PathBuf,
@@ -129,11 +137,34 @@ fn main() -> ExitCode {
     match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Fail(code, msg)) => {
-            eprintln!("{msg}");
+            eprintln!("{}", bounded(&msg));
             ExitCode::from(code)
         }
     }
 }
+
+/// At most [`MAX_LINES`] lines of at most [`MAX_LINE`] characters of a
+/// message, with a count of what was left out.
+fn bounded(msg: &str) -> String {
+    let lines: Vec<&str> = msg.lines().collect();
+    let mut out: Vec<String> = lines
+        .iter()
+        .take(MAX_LINES)
+        .map(|l| match l.char_indices().nth(MAX_LINE) {
+            Some((i, _)) => format!("{}… ({} more characters)", &l[..i], l.chars().count() - MAX_LINE),
+            None => l.to_string(),
+        })
+        .collect();
+    if lines.len() > MAX_LINES {
+        out.push(format!("… and {} more lines", lines.len() - MAX_LINES));
+    }
+    out.join("\n")
+}
+
+/// Most lines of an error message.
+const MAX_LINES: usize = 200;
+/// Most characters of one line of an error message.
+const MAX_LINE: usize = 1000;
 
 fn run(cmd: Command) -> Result<(), Fail> {
     match cmd {

@@ -1,5 +1,5 @@
 //! State files: the JSON of `eom eval` and `eom simulate`
-//! (`shared/spec/model-language.md`, "The `eom eval` contract").
+//! (`docs/model-language.md`, "The `eom eval` contract").
 //!
 //! ```json
 //! { "t": 0.0,

@@ -193,3 +193,65 @@ fn launcher_truncated_equations_print_as_latex() {
     assert_eq!(code, 2);
     assert!(err.contains("`nonexistent` in the small quantities is not a declared name"), "{err}");
 }
+
+/// Issue 12: out-of-range tolerances, huge spans and non-file outputs are
+/// refused up front (exit 2, naming the option); `/dev/null` stays a device.
+#[test]
+fn simulate_refuses_bad_tolerances_spans_and_outputs() {
+    let model = model_path("models/examples/slosh_cart.eom");
+    let state = model_path("models/states/slosh_cart.json");
+    let base = ["simulate", model.as_str(), "--state", state.as_str()];
+    for (extra, says) in [
+        (vec!["--until", "1", "--tol", "0"], "--tol"),
+        (vec!["--until", "1", "--tol", "NaN"], "--tol"),
+        (vec!["--until", "1", "--tol", "1e-300"], "--tol"),
+        (vec!["--until", "1", "--tol", "10"], "--tol"),
+        (vec!["--until", "1", "--tol", "-1"], "--tol"),
+        (vec!["--until", "1e300"], "output rows"),
+        (vec!["--until", "1", "--out", "/dev/null"], "not a regular file"),
+        (vec!["--until", "1", "--out", "/tmp/"], "not a regular file"),
+    ] {
+        let mut args: Vec<&str> = base.to_vec();
+        args.extend(extra.iter());
+        let (code, _, err) = eom(&args);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(err.contains(says), "{extra:?}: {err}");
+    }
+    use std::os::unix::fs::FileTypeExt;
+    let meta = std::fs::metadata("/dev/null").map(|m| m.file_type().is_char_device()).unwrap_or(false);
+    assert!(meta, "/dev/null is still a device");
+}
+
+/// Issue 12: a negative value is read as a value (and refused by the tank
+/// model, naming it), not taken for an unknown flag.
+#[test]
+fn negative_option_values_reach_their_checks() {
+    let (code, _, err) = eom(&["tank", "--diameter", "-1.3", "--fill-height", "1", "--density", "800", "--modes", "2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("diameter") && !err.contains("unexpected argument"), "{err}");
+}
+
+/// Issue 12: a model file cut off inside a `kinematics` block is one error
+/// at the end of input (the parser looped there until memory ran out).
+#[test]
+fn a_model_cut_off_in_kinematics_fails_at_once() {
+    let model = tmp("cut.eom", "model X { kinematics {");
+    let (code, _, err) = eom(&["derive", &model]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("end of input") && err.len() < 2000, "{err}");
+}
+
+/// Issue 12: an evaluation that overflows is a numerical failure (exit 1,
+/// naming the first non-finite value), never `null` with exit 0.
+#[test]
+fn eval_refuses_non_finite_results() {
+    // finite forces and accelerations, but the potential m x² overflows
+    let model = tmp(
+        "spring.eom",
+        "model S { parameters { m } coordinates { x } kinetic = 1/2*m*der(x)^2; potential = m*x^2; }",
+    );
+    let state = tmp("huge.json", r#"{"parameters":{"m":1},"coordinates":{"x":1e200},"velocities":{"x":0}}"#);
+    let (code, out, err) = eom(&["eval", &model, "--state", &state]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(err.contains("not finite: `energy.potential`") && out.is_empty(), "{err}");
+}

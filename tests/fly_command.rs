@@ -75,10 +75,66 @@ fn eom_fly_writes_every_case_the_summary_and_the_figures() {
             assert!(meta.map(|m| m.len() > 1000).unwrap_or(false), "{fig}.{ext}");
         }
     }
-    // no temporary file is left
+    // no temporary file is left, in the results or beside them; the results
+    // carry the marker that lets a later run replace them
+    let marker = eom::flight::output::MARKER;
+    assert!(out.join(marker).exists());
     let leftovers: Vec<_> = std::fs::read_dir(&out)
-        .map(|d| d.filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().starts_with('.')).collect())
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .filter(|e| e.file_name().to_string_lossy().starts_with('.') && e.file_name() != marker)
+                .collect()
+        })
         .unwrap_or_default();
     assert!(leftovers.is_empty(), "{leftovers:?}");
+    let beside: Vec<_> =
+        std::fs::read_dir(&dir).map(|d| d.filter_map(|e| e.ok()).map(|e| e.file_name()).collect()).unwrap_or_default();
+    assert_eq!(beside.len(), 1, "{beside:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--out` naming a plain file is bad input (exit 2) and the file stays.
+#[test]
+fn eom_fly_into_a_plain_file_exits_2_and_leaves_it() {
+    let dir = std::env::temp_dir().join(format!("eom-fly-file-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_default();
+    let file = dir.join("afile");
+    std::fs::write(&file, "keep me").unwrap_or_default();
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_eom"))
+        .args(["fly", "--out", file.to_str().unwrap_or(""), "--quiet"])
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(run.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("is not a directory"), "{err}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap_or_default(), "keep me");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An uncontrolled vehicle (every gain zero) stops on a guard with exit 1,
+/// naming the case, time and reason; the output folder is left as it was.
+#[test]
+fn a_guarded_failure_exits_1_and_leaves_the_output_folder_as_it_was() {
+    let dir = std::env::temp_dir().join(format!("eom-fly-guard-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_default();
+    let file = dir.join("uncontrolled.toml");
+    let text = edited("attitude_gain = 5.0", "attitude_gain = 0.0")
+        .replacen("rate_gain = 4.5", "rate_gain = 0.0", 1)
+        .replacen("integral_gain = 1.0", "integral_gain = 0.0", 1);
+    std::fs::write(&file, text).unwrap_or_default();
+    let out = dir.join("out");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_eom"))
+        .args(["fly", file.to_str().unwrap_or(""), "--out", out.to_str().unwrap_or(""), "--quiet"])
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(run.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("case `design`: stopped at t =") && err.contains("tumbling"), "{err}");
+    assert!(!out.exists(), "no partial results");
+    let left: Vec<_> =
+        std::fs::read_dir(&dir).map(|d| d.flatten().map(|e| e.file_name()).collect()).unwrap_or_default();
+    assert_eq!(left.len(), 1, "only the scenario remains: {left:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -26,6 +26,28 @@ pub enum FlyError {
         /// The failure.
         error: Box<SimError>,
     },
+    /// A flight guard stopped the flight ([`crate::guard`]).
+    #[error("case `{case}`: stopped at t = {time:.3} s (altitude {altitude:.1} m, air speed {speed:.1} m/s): {reason}")]
+    Guard {
+        /// Case name.
+        case: String,
+        /// Time, s.
+        time: f64,
+        /// Which guard and the values that tripped it.
+        reason: String,
+        /// Altitude, m.
+        altitude: f64,
+        /// Air speed, m/s.
+        speed: f64,
+    },
+    /// The output path cannot take the results (bad input).
+    #[error("--out {path}: {message}")]
+    Output {
+        /// The path.
+        path: PathBuf,
+        /// Why not.
+        message: String,
+    },
     /// A file could not be written.
     #[error("{path}: {error}")]
     Io {

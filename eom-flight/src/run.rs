@@ -3,7 +3,7 @@
 //! `summary.json`, `sweep.csv`, the figures). Every file is written to a
 //! temporary name and renamed when complete.
 
-use crate::error::{FlyError, io, write_atomic};
+use crate::error::{FlyError, write_atomic};
 use crate::guidance::{GravityTurn, Programme, Steering, Table};
 use crate::history::{CaseRun, row, write_csv};
 use crate::scenario::{Case, Law, Scenario};
@@ -17,6 +17,8 @@ fn options(sc: &Scenario) -> Options {
     Options {
         method: Method::Dopri5 { rtol: sc.flight.tolerance, atol: sc.flight.tolerance, h_max: 0.1 },
         output_step: Some(sc.flight.output_step),
+        max_steps: crate::guard::MAX_STEPS,
+        h_min: crate::guard::MIN_STEP,
         ..Options::default()
     }
 }
@@ -55,12 +57,23 @@ pub(crate) fn fly_with(
     let flight =
         Flight::new(sc, case, steering).map_err(|message| FlyError::Setup { case: case.name.clone(), message })?;
     let mut dx = vec![0.0; flight.nq() + flight.nv()];
+    let mut guard = crate::guard::Guard::default();
+    let mut tripped = None;
     integrate(&flight, 0.0, &flight.initial_state(), sc.flight.duration, &options(sc), &mut |t, x| {
         let d = flight.evaluate_with(t, x, &mut dx, loads).map_err(|e| e.to_string())?;
+        if let Err(reason) = guard.check(sc, t, x, &d) {
+            tripped = Some((reason.clone(), d.altitude, d.air_data.speed));
+            return Err(reason);
+        }
         sink(t, x, &d);
         Ok(())
     })
-    .map_err(|error| FlyError::Simulation { case: case.name.clone(), error: Box::new(error) })
+    .map_err(|error| match tripped.take() {
+        Some((reason, altitude, speed)) => {
+            FlyError::Guard { case: case.name.clone(), time: error.t, reason, altitude, speed }
+        }
+        None => FlyError::Simulation { case: case.name.clone(), error: Box::new(error) },
+    })
 }
 
 /// Flies `case` with `steering`; `progress` is called with the time reached.
@@ -116,11 +129,12 @@ pub fn sweep(
 }
 
 /// Flies every case of `sc` (and the sweep) and writes the results into
-/// `out`; `progress` is called with (flight index, time reached): the cases
+/// `out` (which appears only when every file is written, [`crate::output`]); `progress` is called with (flight index, time reached): the cases
 /// in order, then the sweep's flights ([`sweep`]).
 pub fn fly(sc: &Scenario, out: &Path, progress: &mut dyn FnMut(usize, f64)) -> Result<Summary, FlyError> {
     sc.check().map_err(FlyError::Scenario)?;
-    std::fs::create_dir_all(out).map_err(io(out))?;
+    let staging = crate::output::Staging::new(out)?;
+    let out = staging.path();
     let steering = steering(sc)?;
     let mut runs = Vec::with_capacity(sc.cases.len());
     for (i, case) in sc.cases.iter().enumerate() {
@@ -144,8 +158,9 @@ pub fn fly(sc: &Scenario, out: &Path, progress: &mut dyn FnMut(usize, f64)) -> R
         }
         write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
     }
-    let json = serde_json::to_string_pretty(&s).unwrap_or_default();
+    let json = crate::output::json(&s);
     write_atomic(&out.join("summary.json"), json.as_bytes())?;
     crate::plots::all(out, sc, &runs, &s)?;
+    staging.commit()?;
     Ok(s)
 }

@@ -50,9 +50,9 @@ pub struct Scenario {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlightSettings {
-    /// Flight time, s (the first-stage burn).
+    /// Flight time, s (the first-stage burn; at most 3600).
     pub duration: f64,
-    /// Output interval, s.
+    /// Output interval, s (at least 0.001, at most the duration).
     pub output_step: f64,
     /// Relative and absolute tolerance of the adaptive integrator.
     pub tolerance: f64,
@@ -359,7 +359,13 @@ impl Scenario {
         let mut c = Check(Vec::new());
         let f = &self.flight;
         c.positive("flight.duration", f.duration);
+        if f.duration.is_finite() && f.duration > 3600.0 {
+            c.fail("flight.duration", "at most 3600 s (a first-stage flight)", f.duration);
+        }
         c.positive("flight.output_step", f.output_step);
+        if f.output_step.is_finite() && f.output_step > 0.0 && f.output_step < 1e-3 {
+            c.fail("flight.output_step", "at least 0.001 s (finer outputs only multiply the rows)", f.output_step);
+        }
         if f.output_step.is_finite() && f.duration.is_finite() && f.output_step > f.duration {
             c.fail("flight.output_step", format!("at most flight.duration = {}", f.duration), f.output_step);
         }
@@ -512,11 +518,12 @@ impl Scenario {
         }
         for (i, case) in self.cases.iter().enumerate() {
             let ok = !case.name.is_empty()
+                && case.name.len() <= 64
                 && case.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-');
             if !ok {
                 c.fail(
                     format!("cases[{i}].name"),
-                    "a non-empty name of letters, digits, '_' or '-'",
+                    "a name of 1 to 64 letters, digits, '_' or '-' (it names the case's files)",
                     format!("{:?}", case.name),
                 );
             }

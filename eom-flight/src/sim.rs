@@ -92,6 +92,8 @@ pub struct Diagnostics {
     pub slosh: SloshLoads,
     /// Ground-relative velocity in NED, m/s.
     pub velocity_ned: Vector3<f64>,
+    /// Gravity (gravitation and centrifugal), NED, m/s².
+    pub gravity_ned: Vector3<f64>,
 }
 
 /// The flight of one case, as a first-order system.
@@ -185,6 +187,7 @@ impl Flight {
         let (frozen, g_ned) = self.frozen(t, x, &s);
         let lp = closed_loop(&self.sc, &frozen, &Self::loop_state(x), None);
         d.altitude = frozen.altitude;
+        d.gravity_ned = g_ned;
         d.air = frozen.air;
         d.wind_ned = frozen.wind_ned;
         d.thrust = frozen.thrust;

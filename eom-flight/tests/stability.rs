@@ -320,10 +320,11 @@ fn open_loop_rigid_root_matches_the_short_period_closed_form() {
     };
     let gx = g_body.x;
     // The pitch equation of the launcher model is d(I_y q)/dt = M: its mass
-    // bookkeeping (models/launcher.eom) carries no exhaust momentum flux
-    // moment, so there is no jet damping ṁ l_E² q, and the inertia's own
-    // rate acts as M_q = −İ_y/I_y (İ_y < 0: a slight anti-damping); İ_y by a
-    // central difference of the locked vehicle's inertia entry over ±0.5 s.
+    // bookkeeping (models/launcher.eom: propellant leaves at the origin with
+    // V; jet damping not modelled, as in the paper) has no ṁ l_E² q term, and
+    // the inertia's own rate acts as M_q = −İ_y/I_y (İ_y < 0: a slight
+    // anti-damping); İ_y by a central difference of the locked vehicle's
+    // inertia entry over ±0.5 s.
     let mdot = -s[eom_flight::vehicle::schedule::q::TOTAL].rate;
     let l_e = sc.propulsion.position - x_cg;
     let iy_at = |t: f64| {

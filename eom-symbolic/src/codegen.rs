@@ -353,6 +353,15 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     let input_names = eq.model.inputs.elements.iter().map(|e| e.name.as_str());
     let terms = quote!(#pr::JacobianTerms<#nq, #nv, #n, #nu>);
     let terms_new = quote!(#pr::JacobianTerms::<#nq, #nv, #n, #nu>);
+    // the evaluation point, as every generated function takes it
+    let args = quote! {
+        t: f64,
+        q: &#pr::nalgebra::SVector<f64, #nq>,
+        w: &#pr::nalgebra::SVector<f64, #nv>,
+        p: &#pn,
+        r: &#rn,
+        u: &#un
+    };
     quote! {
         /// Number of inputs (flattened, in declaration order).
         pub const NU: usize = #nu;
@@ -363,15 +372,7 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
         /// `∂f/∂x − (∂M/∂x) a`, `∂f/∂u − (∂M/∂u) a`, from the symbolic
         /// partials.
         #[allow(unused_variables, unused_mut, clippy::all)]
-        pub fn jacobian_terms(
-            t: f64,
-            q: &#pr::nalgebra::SVector<f64, #nq>,
-            w: &#pr::nalgebra::SVector<f64, #nv>,
-            p: &#pn,
-            r: &#rn,
-            u: &#un,
-            a: &#pr::nalgebra::SVector<f64, #nv>,
-        ) -> #terms {
+        pub fn jacobian_terms(#args, a: &#pr::nalgebra::SVector<f64, #nv>) -> #terms {
             #body
             let mut j = #terms_new {
                 rates_x: #pr::nalgebra::SMatrix::zeros(),
@@ -386,14 +387,7 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
         /// `der(x) = F(x, u, t)`, `x = (q, w)`, from the symbolic partials of
         /// `B w`, `f` and `M` (one Cholesky factorization of `M`).
         #[allow(unused_variables, unused_mut, clippy::all)]
-        pub fn linearize(
-            t: f64,
-            q: &#pr::nalgebra::SVector<f64, #nq>,
-            w: &#pr::nalgebra::SVector<f64, #nv>,
-            p: &#pn,
-            r: &#rn,
-            u: &#un,
-        ) -> ::core::result::Result<(#pr::nalgebra::SMatrix<f64, #n, #n>, #pr::nalgebra::SMatrix<f64, #n, #nu>), #pr::EvalError> {
+        pub fn linearize(#args) -> ::core::result::Result<(#pr::nalgebra::SMatrix<f64, #n, #n>, #pr::nalgebra::SMatrix<f64, #n, #nu>), #pr::EvalError> {
             let d = <#mn as #pr::Model<#nq, #nv>>::dynamics(t, q, w, p, r, u);
             let chol = #pr::Cholesky::new(d.mass)?;
             let a = chol.solve(&d.forces);

@@ -1,4 +1,4 @@
-//! The parser of the model language (see `shared/spec/model-language.md`).
+//! The parser of the model language (see `docs/model-language.md`).
 //!
 //! Recursive descent over [`crate::lex`] tokens. A syntax error is recorded
 //! and the parser skips to the end of the item (`;` or the block's closing
@@ -399,7 +399,7 @@ impl Parser {
     fn kinematics(&mut self) -> P<Vec<Kinematic>> {
         self.open('{')?;
         let mut out = Vec::new();
-        while *self.peek() != Tok::Close('}') {
+        while !matches!(self.peek(), Tok::Close('}') | Tok::Eof) {
             let start = self.i;
             match self.kinematic() {
                 Ok(k) => out.push(k),
@@ -604,5 +604,19 @@ mod tests {
         let e = e.map(|e| e.to_string()).unwrap_or_default();
         assert!(e.contains("3:17: expected an expression, found `;`"), "{e}");
         assert!(e.contains("4:18: expected an expression, found `*`"), "{e}");
+    }
+
+    /// A file cut off inside a `kinematics` block (issue 12: the parser
+    /// looped at the end of input, adding an error each pass, until memory
+    /// ran out) ends with one error per problem, at the end of input.
+    #[test]
+    fn a_file_cut_off_in_kinematics_ends_with_a_bounded_error() {
+        for src in
+            ["model X { kinematics {", "model X { kinematics { der(x) = ", "model X { kinematics { der(x) = y; der("]
+        {
+            let e = parse_text(src).err().map(|e| e.to_string()).unwrap_or_default();
+            assert!(e.contains("end of input"), "{src}: {e}");
+            assert!(e.lines().count() <= 3, "{src}: {e}");
+        }
     }
 }

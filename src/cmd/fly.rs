@@ -39,7 +39,7 @@ pub fn run(scenario: Option<&Path>, out: &Path, quiet: bool) -> Result<(), Fail>
             emit(format!("{}\nresults in {}\n", table(&summary), out.display()));
             Ok(())
         }
-        Err(e @ FlyError::Simulation { .. }) => Err(Fail(1, e.to_string())),
+        Err(e @ (FlyError::Simulation { .. } | FlyError::Guard { .. })) => Err(Fail(1, e.to_string())),
         Err(e @ FlyError::Io { .. }) => Err(Fail(1, e.to_string())),
         Err(e) => Err(Fail(2, e.to_string())),
     }

@@ -16,6 +16,13 @@ pub enum MethodName {
     Implicit,
 }
 
+/// Smallest accepted `--tol` (below, round-off dominates every step).
+pub const TOL_MIN: f64 = 1e-14;
+/// Largest accepted `--tol`.
+pub const TOL_MAX: f64 = 1e-2;
+/// Most output rows `--until` and `--dt` may ask for.
+pub const MAX_ROWS: usize = 10_000_000;
+
 /// Runs `eom simulate`.
 pub fn run(
     model: &Path,
@@ -33,6 +40,33 @@ pub fn run(
     }
     if !(until > point.t && until.is_finite()) {
         return Err(Fail(2, format!("--until must be after the state's time t = {} s, got {until}", point.t)));
+    }
+    if !(TOL_MIN..=TOL_MAX).contains(&tol) {
+        return Err(Fail(
+            2,
+            format!(
+                "--tol must be a number from {TOL_MIN:e} to {TOL_MAX:e} (relative and absolute error per step), got {tol}"
+            ),
+        ));
+    }
+    let rows = (until - point.t) / dt;
+    if rows > MAX_ROWS as f64 {
+        return Err(Fail(
+            2,
+            format!(
+                "--until and --dt ask for {rows:.3e} output rows; at most {MAX_ROWS} (raise --dt or lower --until)"
+            ),
+        ));
+    }
+    if let Some(path) = &out {
+        if let Ok(meta) = std::fs::metadata(path)
+            && !meta.is_file()
+        {
+            return Err(Fail(2, format!("--out `{}` exists and is not a regular file", path.display())));
+        }
+        if path.as_os_str().to_string_lossy().ends_with('/') {
+            return Err(Fail(2, format!("--out `{}` names a directory; give a file name", path.display())));
+        }
     }
     let sys = it.system(&point);
     let method = match method {

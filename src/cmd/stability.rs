@@ -27,6 +27,7 @@ pub fn run(scenario: Option<&Path>, times: Option<&str>, out: &Path, quiet: bool
         None => (1.0, 1.0, sc.flight.duration),
     };
     let times = stability::times(a, step, b, sc.flight.duration).map_err(|e| Fail(2, e))?;
+    eom::flight::output::check(out).map_err(|e| Fail(2, e.to_string()))?;
     let n = times.len() as u64;
     let bar = if quiet {
         indicatif::ProgressBar::hidden()
@@ -53,7 +54,7 @@ pub fn run(scenario: Option<&Path>, times: Option<&str>, out: &Path, quiet: bool
             emit(format!("{}\nresults in {}\n", stability::table(&report.summary), out.display()));
             Ok(())
         }
-        Err(e @ FlyError::Scenario(_)) => Err(Fail(2, e.to_string())),
+        Err(e @ (FlyError::Scenario(_) | FlyError::Output { .. })) => Err(Fail(2, e.to_string())),
         Err(e) => Err(Fail(1, e.to_string())),
     }
 }

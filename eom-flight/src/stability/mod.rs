@@ -32,7 +32,7 @@ pub mod modes;
 pub mod plane;
 pub mod response;
 
-use crate::error::{FlyError, io, write_atomic};
+use crate::error::{FlyError, write_atomic};
 use crate::guidance::Steering;
 use crate::scenario::{Case, Scenario};
 use crate::sim::{Flight, NX};
@@ -414,10 +414,12 @@ impl StabilitySummary {
     }
 }
 
-/// Writes the report into `out`: `modes.csv`, `margins.csv`, `peaks.csv`,
+/// Writes the report into `out` (which appears only when every file is
+/// written, [`crate::output`]): `modes.csv`, `margins.csv`, `peaks.csv`,
 /// `response_<time>.csv`, `stability_summary.json` and the figures.
 pub fn write(out: &Path, report: &Report) -> Result<(), FlyError> {
-    std::fs::create_dir_all(out).map_err(io(out))?;
+    let staging = crate::output::Staging::new(out)?;
+    let out = staging.path();
     write_atomic(&out.join("modes.csv"), modes_csv(report).as_bytes())?;
     write_atomic(&out.join("margins.csv"), margins_csv(report).as_bytes())?;
     write_atomic(&out.join("peaks.csv"), peaks_csv(report).as_bytes())?;
@@ -437,9 +439,10 @@ pub fn write(out: &Path, report: &Report) -> Result<(), FlyError> {
         }
         write_atomic(&out.join(format!("response_{}.csv", c.name)), s.as_bytes())?;
     }
-    let json = serde_json::to_string_pretty(&report.summary).unwrap_or_default();
+    let json = crate::output::json(&report.summary);
     write_atomic(&out.join("stability_summary.json"), json.as_bytes())?;
-    figures::all(out, report)
+    figures::all(out, report)?;
+    staging.commit()
 }
 
 /// The share columns of `modes.csv`: every group name of the `slosh`
