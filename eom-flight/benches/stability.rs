@@ -57,5 +57,9 @@ fn stability(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, stability);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = stability
+}
 criterion_main!(benches);
