@@ -14,8 +14,7 @@ use eom_flight::PAPER_SCENARIO;
 use eom_flight::run::steering;
 use eom_flight::scenario::Scenario;
 use eom_flight::sim::Flight;
-use eom_flight::stability::response::response;
-use eom_flight::stability::{analyse, configurations, frequencies, nominal, run};
+use eom_flight::stability::{analyse, configurations, nominal, run};
 use std::hint::black_box;
 
 fn stability(c: &mut Criterion) {
@@ -32,13 +31,13 @@ fn stability(c: &mut Criterion) {
         b.iter(|| {
             let mut n = 0;
             for (t, x) in times.iter().zip(&states) {
-                let (p, _) = analyse(&flight, *t, black_box(x), 0.0).unwrap_or_else(|e| panic!("{e}"));
+                let (p, _, _) = analyse(&flight, *t, black_box(x), 0.0).unwrap_or_else(|e| panic!("{e}"));
                 n += p.planes[0].closed.len();
             }
             for t in [1.0, 27.0, 74.0, 120.0] {
                 let x = nom.at(t).unwrap_or_else(|| panic!("no state"));
-                let (_, l) = analyse(&flight, t, &x, 0.0).unwrap_or_else(|e| panic!("{e}"));
-                n += response(&l, &frequencies()).gain_db.len();
+                let (_, _, r) = analyse(&flight, t, &x, 0.0).unwrap_or_else(|e| panic!("{e}"));
+                n += r.gain_db.len();
             }
             n
         })

@@ -208,10 +208,10 @@ impl Flight {
         dx[NQ..NQ + NV].copy_from_slice(acc.as_slice());
         dx[DELTA_P..DELTA_P + 2].copy_from_slice(&lp.delta_rate);
         dx[INTEGRAL..INTEGRAL + 2].copy_from_slice(&lp.integral_rate);
-        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
-        let v_body = Vector3::new(x[U], x[U + 1], x[U + 2]);
-        let om = Vector3::new(x[U + 3], x[U + 4], x[U + 5]);
         if slosh_loads {
+            let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
+            let v_body = Vector3::new(x[U], x[U + 1], x[U + 2]);
+            let om = Vector3::new(x[U + 3], x[U + 4], x[U + 5]);
             let body = BodyMotion {
                 velocity: v_body,
                 omega: om,

@@ -123,8 +123,8 @@ pub struct Point {
 }
 
 /// Analyses `flight` at `t`, state `x`: both planes, and the pitch loop's
-/// transfer function.
-pub fn analyse(flight: &Flight, t: f64, x: &[f64], qbar: f64) -> Result<(Point, LoopTransfer), String> {
+/// transfer function with its response on [`frequencies`].
+pub fn analyse(flight: &Flight, t: f64, x: &[f64], qbar: f64) -> Result<(Point, LoopTransfer, Response), String> {
     let fail = |e: String| format!("at t = {t} s: {e}");
     let lin = linearize::linearize(flight, t, x).map_err(|e| fail(e.to_string()))?;
     let mut planes = Vec::new();
@@ -137,7 +137,7 @@ pub fn analyse(flight: &Flight, t: f64, x: &[f64], qbar: f64) -> Result<(Point, 
             let l = LoopTransfer::new(&sys).map_err(fail)?;
             let r = response(&l, &frequencies());
             m = margins(&l, &r, &bands(&open));
-            pitch_loop = Some(l);
+            pitch_loop = Some((l, r));
         }
         planes.push(PlanePoint {
             plane,
@@ -147,8 +147,8 @@ pub fn analyse(flight: &Flight, t: f64, x: &[f64], qbar: f64) -> Result<(Point, 
             groups: sys.groups.iter().map(|g| g.name.clone()).collect(),
         });
     }
-    let l = pitch_loop.ok_or_else(|| fail("no pitch plane".into()))?;
-    Ok((Point { time: t, qbar, planes }, l))
+    let (l, r) = pitch_loop.ok_or_else(|| fail("no pitch plane".into()))?;
+    Ok((Point { time: t, qbar, planes }, l, r))
 }
 
 /// The slosh and bending modes of an open loop, as resonance bands.
@@ -229,8 +229,8 @@ pub fn run(sc: &Scenario, times: &[f64], progress: &mut dyn FnMut(usize, f64)) -
         let mut points = Vec::with_capacity(times.len());
         for &t in times {
             let x = state(&nom, t, &case)?;
-            let qbar = interp_at(&nom.t, &nom.qbar, t);
-            let (p, _) = analyse(&flight, t, &x, qbar).map_err(|e| analysis_error(&case, e))?;
+            let qbar = crate::table::interp(&nom.t, &nom.qbar, t);
+            let (p, _, _) = analyse(&flight, t, &x, qbar).map_err(|e| analysis_error(&case, e))?;
             points.push(p);
             progress(ci, t);
         }
@@ -259,8 +259,7 @@ pub fn run(sc: &Scenario, times: &[f64], progress: &mut dyn FnMut(usize, f64)) -
     for c in &mut chosen {
         for ((name, _), (case, flight, nom)) in configurations().iter().zip(&nominals) {
             let x = state(nom, c.time_s, case)?;
-            let (p, l) = analyse(flight, c.time_s, &x, 0.0).map_err(|e| analysis_error(case, e))?;
-            let r = response(&l, &frequencies());
+            let (p, _, r) = analyse(flight, c.time_s, &x, 0.0).map_err(|e| analysis_error(case, e))?;
             let m = p.planes[0].margins.clone();
             c.responses.push((name.to_string(), r, m));
         }
@@ -280,10 +279,6 @@ fn state(nom: &Nominal, t: f64, case: &Case) -> Result<Vec<f64>, FlyError> {
     })?;
     debug_assert_eq!(x.len(), NX);
     Ok(x)
-}
-
-fn interp_at(t: &[f64], y: &[f64], at: f64) -> f64 {
-    crate::table::interp(t, y, at)
 }
 
 /// A minimum along the flight and where it occurs.
