@@ -14,7 +14,7 @@ use std::process::ExitCode;
 #[command(
     name = "eom",
     version,
-    about = "Equations of motion from energies: derive, evaluate and simulate model files; fly the paper's launcher, analyse its stability; tank pendulum models",
+    about = "Equations of motion from energies: derive, evaluate and simulate model files; fly the paper's launcher, analyse its stability, run dispersion campaigns; tank pendulum models",
     after_help = "Exit status: 0 success; 2 bad input (model, state, scenario, option or output path: every problem listed, up to 200 lines); 1 a numerical or runtime failure (what, when, and the state)."
 )]
 struct Cli {
@@ -77,6 +77,57 @@ enum Command {
         #[arg(long, default_value = "out-stability")]
         out: PathBuf,
         /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// A dispersion (Monte Carlo) campaign: N flights of the scenario's
+    /// [dispersions] case with values drawn from their distributions, in
+    /// parallel; a Parquet table (one row per run), statistics.json and
+    /// figures. Inside a Slurm job array or a Kubernetes indexed Job, flies
+    /// that task's shard; `eom merge` joins the shards. Run again, the same
+    /// command resumes (the runs on disk are skipped).
+    Disperse {
+        /// Scenario file (TOML) with a [dispersions] table; default: the
+        /// paper's launcher, built in, with its documented dispersions.
+        scenario: Option<PathBuf>,
+        /// Runs in the whole campaign.
+        #[arg(long)]
+        runs: u64,
+        /// Seed: run I draws from ChaCha8 (seed) on stream I.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Fly shard K of N (from 0): runs ⌊K·runs/N⌋ to ⌊(K+1)·runs/N⌋.
+        /// Default: from SLURM_ARRAY_TASK_ID/_COUNT (or _MIN/_MAX) or
+        /// JOB_COMPLETION_INDEX with --shards; else the whole campaign.
+        #[arg(long)]
+        shard: Option<String>,
+        /// The shard count of a Kubernetes indexed Job (its completions).
+        #[arg(long)]
+        shards: Option<u64>,
+        /// Fly run I alone and print its row as JSON (writes nothing).
+        #[arg(long)]
+        only: Option<u64>,
+        /// Worker threads (default: one per core; RAYON_NUM_THREADS).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Output folder (a shard's, or the whole campaign's).
+        #[arg(long, default_value = "out-disperse")]
+        out: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Merge the shard folders of one dispersion campaign: checks they
+    /// belong together and that no run is missing or repeated, then writes
+    /// the whole table, statistics.json and figures.
+    Merge {
+        /// Shard folders written by `eom disperse --shard`.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "out-merge")]
+        out: PathBuf,
+        /// No summary table.
         #[arg(long)]
         quiet: bool,
     },
@@ -179,6 +230,11 @@ fn run(cmd: Command) -> Result<(), Fail> {
         Command::Stability { scenario, times, out, quiet } => {
             cmd::stability::run(scenario.as_deref(), times.as_deref(), &out, quiet)
         }
+        Command::Disperse { scenario, runs, seed, shard, shards, only, threads, out, quiet } => {
+            let opts = cmd::disperse::Options { runs, seed, shard, shards, only, threads, quiet };
+            cmd::disperse::run(scenario.as_deref(), &opts, &out)
+        }
+        Command::Merge { dirs, out, quiet } => cmd::disperse::merge(&dirs, &out, quiet),
         Command::Tank { diameter, fill_height, density, modes, acceleration, damping, json } => {
             cmd::tank::run(diameter, fill_height, density, modes, acceleration, damping, json)
         }

@@ -80,13 +80,19 @@ pub fn columns() -> Vec<String> {
     c
 }
 
-/// One row of a case's CSV file.
+/// The flight-path angle above the local horizontal, rad, of the
+/// ground-relative velocity `v` (NED, m/s); at rest (below 0.1 m/s) the
+/// vehicle's axis, the pitch attitude `theta` (rad).
+pub fn flight_path_angle(v: &nalgebra::Vector3<f64>, theta: f64) -> f64 {
+    if v.norm() < 0.1 { theta } else { (-v.z).atan2(v.xy().norm()) }
+}
+
+/// One row of the CSV file (the [`columns`]) at `(t, x)` with `d`.
 pub fn row(t: f64, x: &[f64], d: &Diagnostics) -> Vec<f64> {
     let deg = f64::to_degrees;
     let (phi, theta, psi) = euler_321([x[3], x[4], x[5], x[6]]);
     let v = d.velocity_ned;
-    // at rest the flight path is the vehicle's axis (the pitch attitude)
-    let gamma = if v.norm() < 0.1 { theta } else { (-v.z).atan2(v.xy().norm()) };
+    let gamma = flight_path_angle(&v, theta);
     let s = &d.slosh;
     let mut r = vec![
         t,

@@ -14,6 +14,8 @@
 //! * [`run`]: the design flight, all cases and the damping sweep;
 //!   [`history`]: the CSV time histories; [`summary`]: figures of merit and
 //!   the paper's two claims; [`plots`]: the figures; [`error`]: failures;
+//! * [`stability`]: frozen-time stability along the trajectory;
+//!   [`dispersion`]: dispersion (Monte Carlo) campaigns;
 //! * [`table`]: piecewise-linear tables.
 
 // The generated launcher code names the runtime through `::eom::__private`
@@ -23,6 +25,7 @@ extern crate self as eom;
 pub mod aerodynamics;
 pub mod closed_loop;
 pub mod control;
+pub mod dispersion;
 pub mod environment;
 pub mod error;
 pub mod guard;

@@ -44,6 +44,9 @@ pub struct Scenario {
     /// A sweep of the slosh damping ratio over the wind cases (optional).
     #[serde(default)]
     pub sweep: Option<Sweep>,
+    /// The values a dispersion campaign draws (`eom disperse`; optional).
+    #[serde(default)]
+    pub dispersions: Option<crate::dispersion::spec::Dispersions>,
 }
 
 /// Integration and output settings.
@@ -530,6 +533,12 @@ impl Scenario {
             if self.cases[..i].iter().any(|o| o.name == case.name) {
                 c.fail(format!("cases[{i}].name"), "a name not used by an earlier case", format!("{:?}", case.name));
             }
+        }
+        if c.0.is_empty()
+            && let Some(ds) = &self.dispersions
+        {
+            // the draws are tried on the scenario, so only once the rest reads
+            c.0.extend(crate::dispersion::spec::check(self, ds));
         }
         if c.0.is_empty() { Ok(()) } else { Err(c.0) }
     }

@@ -82,6 +82,8 @@ pub struct Diagnostics {
     pub attitude_error: Vector3<f64>,
     /// Gimbal commands (pitch, yaw), rad.
     pub delta_cmd: [f64; 2],
+    /// Gimbal rates (pitch, yaw), rad/s.
+    pub delta_rate: [f64; 2],
     /// Engine thrust, N.
     pub thrust: Thrust,
     /// Total mass, kg.
@@ -197,6 +199,7 @@ impl Flight {
         d.air_data = lp.air_data;
         d.attitude_error = lp.attitude_error;
         d.delta_cmd = lp.delta_cmd;
+        d.delta_rate = lp.delta_rate;
         d.axial_acceleration = lp.axial_acceleration;
         let u = Self::inputs(&lp, &g_ned);
         // model parameters and rates

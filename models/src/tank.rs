@@ -172,10 +172,7 @@ pub fn impulsive_pitch_inertia_of<D: DualNum<Primitive = f64> + Copy>(
         let k = xi / r;
         let kh = h * k;
         let t = tanh_of(kh);
-        // sech from e^(−kh): cosh overflows for the series' high modes, and
-        // its dual part would then be ∞/∞
-        let decay = (-kh).exp();
-        let sech = decay * 2.0 / (decay * decay + 1.0);
+        let sech = sech_of(kh);
         let x = -(h * h * t) / (4.0 * k) - h / (2.0 * k * k) - h * sech * (2.0 / (k * k)) + t * (4.0 / (k * k * k));
         sum += x / (xi * xi - 1.0);
     }
@@ -207,9 +204,27 @@ pub fn fixed_pitch_inertia_of<D: DualNum<Primitive = f64> + Copy>(
 
 /// `tanh x` for `x ≥ 0` as `(1 − e^(−2x))/(1 + e^(−2x))`: num-dual's
 /// `tanh` is `sinh/cosh`, whose parts are ∞/∞ for the series' high modes.
+/// Above x = 20 it is 1 to the last bit (e^(−40) = 4e-18 is below half an
+/// ulp of 1) and its derivatives, `4 e^(−2x)` times those of `x`, are
+/// below rounding against the terms they are added to: the exponential is
+/// skipped (most of the series' 400 roots, [`INERTIA_SERIES_TERMS`]).
 fn tanh_of<D: DualNum<Primitive = f64> + Copy>(x: D) -> D {
+    if x.re() > 20.0 {
+        return D::from(1.0);
+    }
     let e = (x * -2.0).exp();
     (-e + 1.0) / (e + 1.0)
+}
+
+/// `sech x` for `x ≥ 0` from `e^(−x)` (cosh overflows for the series' high
+/// modes, and its dual part would then be ∞/∞); 0 above x = 40, where it is
+/// below 1e-17 (as for [`tanh_of`]).
+fn sech_of<D: DualNum<Primitive = f64> + Copy>(x: D) -> D {
+    if x.re() > 40.0 {
+        return D::from(0.0);
+    }
+    let decay = (-x).exp();
+    decay * 2.0 / (decay * decay + 1.0)
 }
 
 /// One mode of Eq. (1) for depth `h` (a dual number), radius `R`, liquid

@@ -2,6 +2,7 @@
 //! failure type with its exit status, and reading model and state files.
 
 pub mod derive;
+pub mod disperse;
 pub mod eval;
 pub mod fly;
 pub mod simulate;
