@@ -23,7 +23,7 @@ pub const METRICS: &[(&str, &str)] = &[
     ("peak_gimbal_rate_degps", "max |δ̇| of the pitch and yaw gimbal rates"),
     (
         "settling_s",
-        "time after the wind's excitation ends (altitude above the wind's top; t = 0 without wind) until |q − q_cmd| stays within 5 % of its peak; null: not by burnout",
+        "time after the wind's excitation ends (altitude above the wind's top; t = 0 without wind) until the pitch attitude error |e_θ| stays within 5 % of its peak over the flight; null: not by burnout",
     ),
     ("burnout_altitude_m", "geodetic altitude at the end of the flight"),
     ("burnout_speed_mps", "ground-relative speed at the end"),
@@ -47,7 +47,7 @@ pub struct Gather {
     peaks: [f64; 10],
     last: [f64; 3],
     t: Vec<f64>,
-    rate_error: Vec<f64>,
+    attitude_error: Vec<f64>,
     top_reached: Option<f64>,
     top: Option<f64>,
 }
@@ -81,7 +81,7 @@ impl Gather {
         let v = d.velocity_ned;
         self.last = [d.altitude, v.norm(), flight_path_angle(&v, theta).to_degrees()];
         self.t.push(t);
-        self.rate_error.push(x[crate::sim::U + 4] - d.command.rate);
+        self.attitude_error.push(d.attitude_error.y);
         if self.top_reached.is_none() && self.top.is_some_and(|top| d.altitude > top) {
             self.top_reached = Some(t);
         }
@@ -90,7 +90,7 @@ impl Gather {
     /// The metrics, in the order of [`METRICS`] (`None`: not defined, e.g.
     /// not settled by burnout).
     pub fn finish(&self) -> Vec<Option<f64>> {
-        let settling = self.top_reached.and_then(|start| settling_after(&self.t, &self.rate_error, start, 0.05));
+        let settling = self.top_reached.and_then(|start| settling_after(&self.t, &self.attitude_error, start, 0.05));
         let mut m: Vec<Option<f64>> = self.peaks.iter().map(|v| Some(*v)).collect();
         m.push(settling);
         m.extend(self.last.iter().map(|v| Some(*v)));
