@@ -168,11 +168,11 @@ weights = [3.0, 1.0]
     let (mut dry, mut tumbled) = (0, 0);
     for row in &t.rows {
         match (&row.status, row.drawn[flow], row.drawn[off]) {
-            (Status::Failed { time: None, reason }, f, _) if f == 1.0 => {
+            (Status::Failed { time: None, reason }, 1.0, _) => {
                 assert!(reason.contains("vehicle.tanks[0].flow") && reason.contains("run dry"), "{reason}");
                 dry += 1;
             }
-            (Status::Failed { time: Some(time), reason }, 0.0, o) if o == 1.0 => {
+            (Status::Failed { time: Some(time), reason }, 0.0, 1.0) => {
                 assert!(reason.starts_with("tumbling"), "{reason}");
                 assert!(*time > 0.0 && *time < 80.0);
                 tumbled += 1;
