@@ -130,7 +130,8 @@ fn bad_input_exits_2_naming_what_is_wrong() {
     let out = dir.join("never");
     let o = out.to_str().unwrap_or("");
     for (args, env, says) in [
-        (vec!["disperse", s, "--runs", "0", "--out", o], vec![], "--runs"),
+        (vec!["disperse", s, "--runs", "0", "--out", o], vec![], "--runs: expected 1 to 10000000 runs"),
+        (vec!["disperse", s, "--runs", "10000001", "--out", o], vec![], "--runs: expected 1 to 10000000 runs"),
         (vec!["disperse", s, "--runs", "4", "--shard", "4/4", "--out", o], vec![], "--shard: expected K/N"),
         (vec!["disperse", s, "--runs", "4", "--only", "4"], vec![], "--only"),
         (vec!["disperse", s, "--runs", "4", "--threads", "0", "--out", o], vec![], "--threads"),

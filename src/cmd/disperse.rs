@@ -70,8 +70,9 @@ fn shard(opts: &Options) -> Result<Shard, Fail> {
 /// ETA), and prints the summary table; `--only I` prints run I's row.
 pub fn run(scenario: Option<&Path>, opts: &Options, out: &Path) -> Result<(), Fail> {
     let sc = super::scenario(scenario)?;
-    if opts.runs == 0 {
-        return Err(Fail(2, "--runs: expected at least 1 run, got 0".into()));
+    let max = dispersion::MAX_RUNS;
+    if opts.runs == 0 || opts.runs > max {
+        return Err(Fail(2, format!("--runs: expected 1 to {max} runs, got {}", opts.runs)));
     }
     if opts.threads == Some(0) {
         return Err(Fail(2, "--threads: expected at least 1 thread, got 0".into()));

@@ -52,6 +52,11 @@ use table::{Layout, Row, Status};
 /// Runs per chunk file.
 pub const CHUNK: u64 = 64;
 
+/// Most runs of a campaign: `eom merge` (and a whole campaign's
+/// statistics) holds every row in memory, about 0.4 kB a run with the
+/// built-in 13 draws and 14 metrics, 4 GB at this limit.
+pub const MAX_RUNS: u64 = 10_000_000;
+
 /// A campaign's identity, `campaign.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -281,25 +286,28 @@ pub fn disperse(
     out: &Path,
     progress: Progress,
 ) -> Result<Report, FlyError> {
-    if runs == 0 {
-        return Err(bad_out(out, "--runs must be at least 1".into()));
+    if runs == 0 || runs > MAX_RUNS {
+        return Err(bad_out(out, format!("--runs: expected 1 to {MAX_RUNS} runs, got {runs}")));
     }
     let campaign = p.campaign(seed, runs, shard);
     prepare_dir(out, &campaign, &p.canonical)?;
     let (first, end) = shard.range(runs);
-    let done = chunks(out)?;
-    for (a, b, path) in &done {
-        if *a < first || *b > end || a >= b {
+    // chunk files are whole blocks of this shard (anything else is not
+    // this command's)
+    let mut on_disk = std::collections::HashSet::new();
+    for (a, b, path) in chunks(out)? {
+        let block = (a >= first && a < end).then(|| blocks(a, end).next()).flatten();
+        let aligned = a == first || a % CHUNK == 0;
+        if block != Some((a, b)) || !aligned {
             return Err(bad_out(
                 out,
-                format!("{} holds runs {a}..{b}, outside this shard's {first}..{end}", path.display()),
+                format!("{} holds runs {a}..{b}, not a block of this shard's runs {first}..{end}", path.display()),
             ));
         }
+        on_disk.insert((a, b));
     }
-    let todo: Vec<(u64, u64)> =
-        blocks(first, end).filter(|(a, b)| !done.iter().any(|(x, y, _)| x == a && y == b)).collect();
-    let skipped = (end - first) - todo.iter().map(|(a, b)| b - a).sum::<u64>();
-    let total: u64 = todo.iter().map(|(a, b)| b - a).sum();
+    let skipped: u64 = on_disk.iter().map(|(a, b)| b - a).sum();
+    let total = (end - first) - skipped;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
@@ -310,9 +318,9 @@ pub fn disperse(
     let meta = campaign.metadata();
     let cdir = out.join("chunks");
     std::fs::create_dir_all(&cdir).map_err(io(&cdir))?;
-    for (a, b) in &todo {
+    for (a, b) in blocks(first, end).filter(|k| !on_disk.contains(k)) {
         let rows: Vec<Row> = pool.install(|| {
-            (*a..*b)
+            (a..b)
                 .into_par_iter()
                 .map(|i| {
                     let r = p.run_one(seed, i);
@@ -326,7 +334,7 @@ pub fn disperse(
                 })
                 .collect()
         });
-        table::write(&cdir.join(chunk_name(*a, *b)), &layout, &rows, &meta)?;
+        table::write(&cdir.join(chunk_name(a, b)), &layout, &rows, &meta)?;
     }
     let flown = total;
     let statistics = if shard.count == 1 { Some(finish(out, &campaign, &[out.to_path_buf()])?) } else { None };
