@@ -120,8 +120,8 @@ fn distribution(dir: &Path, name: &str, label: &str, v: &[f64], failed: usize) -
     let mark_x: Vec<[f64; 2]> = marks.iter().map(|(_, x)| [*x, *x]).collect();
     let legend =
         if failed > 0 { format!("{} runs ({failed} failed, left out)", v.len()) } else { format!("{} runs", v.len()) };
-    let mut hist = vec![Series { label: legend.clone(), x: &hx, y: hy.clone(), shade: None }];
-    let mut cdf = vec![Series { label: legend, x: &cx, y: cy.clone(), shade: None }];
+    let mut hist = vec![Series { label: legend.clone(), x: &hx, y: hy, shade: None }];
+    let mut cdf = vec![Series { label: legend, x: &cx, y: cy, shade: None }];
     for ((k, x), mx) in marks.iter().zip(&mark_x) {
         hist.push(Series { label: format!("{k} = {}", short(*x)), x: mx, y: vec![0.0, top], shade: None });
         cdf.push(Series { label: format!("{k} = {}", short(*x)), x: mx, y: vec![0.0, 1.0], shade: None });

@@ -198,10 +198,13 @@ impl Prepared {
             metrics: vec![None; metrics::METRICS.len()],
             status: Status::Failed { time, reason },
         };
-        let sc = match spec::apply(&self.base, &self.dispersions, &drawn) {
+        let mut sc = match spec::apply(&self.base, &self.dispersions, &drawn) {
             Ok(sc) => sc,
             Err(e) => return failed(None, format!("the draw does not make a scenario: {e}")),
         };
+        // the table was checked with the nominal scenario; checked again
+        // here it would try every draw's probes on every run
+        sc.dispersions = None;
         if let Err(errs) = sc.check() {
             let list: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
             return failed(None, format!("the drawn scenario is refused: {}", list.join("; ")));
@@ -336,9 +339,8 @@ pub fn disperse(
         });
         table::write(&cdir.join(chunk_name(a, b)), &layout, &rows, &meta)?;
     }
-    let flown = total;
     let statistics = if shard.count == 1 { Some(finish(out, &campaign, &[out.to_path_buf()])?) } else { None };
-    Ok(Report { campaign, flown, skipped, statistics })
+    Ok(Report { campaign, flown: total, skipped, statistics })
 }
 
 /// The blocks of [`CHUNK`] runs (aligned to multiples of it) covering
