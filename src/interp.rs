@@ -4,7 +4,7 @@
 
 use crate::state::{Point, nest, velocity_table};
 use eom_runtime::{Energy, EvalError, SINGULARITY_MARGIN, System, normalize_groups, solve_spd};
-use eom_symbolic::equations::Equations;
+use eom_symbolic::equations::{Equations, split_outputs};
 use eom_symbolic::error::Errors;
 use eom_symbolic::expr::SymId;
 use eom_symbolic::tape::Tape;
@@ -51,14 +51,14 @@ impl Interpreter {
     pub fn evaluate(&self, values: &[f64]) -> Evaluation {
         let (nq, nv) = (self.eq.nq(), self.eq.nv());
         let out = self.tape.eval(values, &mut self.work.borrow_mut());
-        let mass = DMatrix::from_row_slice(nv, nv, &out[..nv * nv]);
-        let forces = DVector::from_column_slice(&out[nv * nv..nv * nv + nv]);
-        let rates = DVector::from_column_slice(&out[nv * nv + nv..nv * nv + nv + nq]);
-        let e = &out[nv * nv + nv + nq..];
-        // Smallest magnitude with the sign of the product (see eom_runtime::Dynamics::margin).
-        let margin = e[3..].iter().fold(f64::INFINITY, |m, v| m.min(v.abs()))
-            * e[3..].iter().map(|v| v.signum()).product::<f64>();
-        Evaluation { mass, forces, rates, energy: Energy { kinetic: e[0], potential: e[1], dissipation: e[2] }, margin }
+        let v = split_outputs(&out, nq, nv);
+        Evaluation {
+            mass: DMatrix::from_row_slice(nv, nv, v.mass),
+            forces: DVector::from_column_slice(v.forces),
+            rates: DVector::from_column_slice(v.rates),
+            energy: Energy { kinetic: v.kinetic, potential: v.potential, dissipation: v.dissipation },
+            margin: v.margin,
+        }
     }
 
     /// The `eom eval` output for a point (see the model-language spec).

@@ -15,6 +15,7 @@
 
 extern crate self as eom;
 
+pub mod fmu;
 pub mod interp;
 pub mod state;
 

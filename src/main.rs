@@ -1,5 +1,6 @@
 //! The `eom` command: derive, evaluate and simulate model files, fly the
-//! paper's launcher, analyse its stability, and the tank model; one module
+//! paper's launcher, analyse its stability, run dispersion campaigns, export
+//! FMUs, and the tank model; one module
 //! per subcommand (`cmd`).
 
 mod cmd;
@@ -14,7 +15,7 @@ use std::process::ExitCode;
 #[command(
     name = "eom",
     version,
-    about = "Equations of motion from energies: derive, evaluate and simulate model files; fly the paper's launcher, analyse its stability, run dispersion campaigns; tank pendulum models",
+    about = "Equations of motion from energies: derive, evaluate and simulate model files; fly the paper's launcher, analyse its stability, run dispersion campaigns; export FMUs; tank pendulum models",
     after_help = "Exit status: 0 success; 2 bad input (model, state, scenario, option or output path: every problem listed, up to 200 lines); 1 a numerical or runtime failure (what, when, and the state)."
 )]
 struct Cli {
@@ -131,6 +132,27 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Export a model file as a Functional Mock-up Unit (FMI 3.0 or 2.0; Model
+    /// Exchange and Co-Simulation in one archive, Linux x86-64). Start values
+    /// come from --state, else from states/NAME.json beside the model, else 0.
+    #[command(allow_negative_numbers = true)]
+    Fmu {
+        /// Model file (*.eom).
+        model: PathBuf,
+        /// State file (JSON, as for `eval`): start values of parameters, inputs and states.
+        #[arg(long)]
+        state: Option<PathBuf>,
+        /// FMI version.
+        #[arg(long, value_enum, default_value = "3")]
+        fmi: cmd::fmu::FmiVersion,
+        /// Default tolerance of the co-simulation integrator (Dormand–Prince 5(4),
+        /// relative and absolute; the parameter eom.tolerance in the FMU).
+        #[arg(long, default_value_t = 1e-9)]
+        tolerance: f64,
+        /// Output file (*.fmu).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// The equivalent pendulum model of a cylindrical tank (the paper's Eq. 1).
     #[command(allow_negative_numbers = true)]
     Tank {
@@ -233,6 +255,9 @@ fn run(cmd: Command) -> Result<(), Fail> {
         Command::Disperse { scenario, runs, seed, shard, shards, only, threads, out, quiet } => {
             let opts = cmd::disperse::Options { runs, seed, shard, shards, only, threads, quiet };
             cmd::disperse::run(scenario.as_deref(), &opts, &out)
+        }
+        Command::Fmu { model, state, fmi, tolerance, out } => {
+            cmd::fmu::run(&model, state.as_deref(), fmi, tolerance, &out)
         }
         Command::Merge { dirs, out, quiet } => cmd::disperse::merge(&dirs, &out, quiet),
         Command::Tank { diameter, fill_height, density, modes, acceleration, damping, json } => {

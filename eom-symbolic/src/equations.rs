@@ -104,6 +104,40 @@ impl Equations {
     }
 }
 
+/// The values of [`Equations::outputs`] at one point, split by meaning
+/// (see [`split_outputs`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Values<'a> {
+    /// `M`, row-major (`nv × nv`).
+    pub mass: &'a [f64],
+    /// `f` (`nv`).
+    pub forces: &'a [f64],
+    /// `der(q)` (`nq`).
+    pub rates: &'a [f64],
+    /// Kinetic energy `T`, J.
+    pub kinetic: f64,
+    /// Potential energy `U`, J.
+    pub potential: f64,
+    /// Rayleigh dissipation function `D`, W (half the dissipated power for a
+    /// function quadratic in the velocities).
+    pub dissipation: f64,
+    /// The kinematic singularity measure: the smallest magnitude of the
+    /// model's measures with the sign of their product (`+∞` without any).
+    pub margin: f64,
+}
+
+/// Splits the tape's output values `out` of a model with `nq` coordinates
+/// and `nv` velocities (the order of [`Equations::outputs`]).
+pub fn split_outputs(out: &[f64], nq: usize, nv: usize) -> Values<'_> {
+    let (mass, rest) = out.split_at(nv * nv);
+    let (forces, rest) = rest.split_at(nv);
+    let (rates, rest) = rest.split_at(nq);
+    let margins = &rest[3..];
+    let margin =
+        margins.iter().fold(f64::INFINITY, |m, v| m.min(v.abs())) * margins.iter().map(|v| v.signum()).product::<f64>();
+    Values { mass, forces, rates, kinetic: rest[0], potential: rest[1], dissipation: rest[2], margin }
+}
+
 /// Derives the equations of motion of an elaborated model: Boltzmann–Hamel
 /// when it declares quasi-velocities, else Lagrange.
 pub fn derive(model: Model) -> Result<Equations, Errors> {

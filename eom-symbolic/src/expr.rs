@@ -665,6 +665,24 @@ impl Pool {
         v
     }
 
+    /// The symbols the expressions `roots` depend on, sorted by id (a
+    /// structural dependency: a symbol whose terms cancelled is not listed).
+    pub fn symbols_in(&self, roots: &[ExprId]) -> Vec<SymId> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut found = std::collections::BTreeSet::new();
+        let mut stack: Vec<ExprId> = roots.to_vec();
+        while let Some(e) = stack.pop() {
+            if std::mem::replace(&mut seen[e.0 as usize], true) {
+                continue;
+            }
+            if let Node::Sym(s) = self.node(e) {
+                found.insert(*s);
+            }
+            stack.extend(self.children(e));
+        }
+        found.into_iter().collect()
+    }
+
     /// The direct operands of a node.
     pub fn children(&self, e: ExprId) -> Vec<ExprId> {
         match self.node(e) {
@@ -680,6 +698,19 @@ impl Pool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn symbols_in_lists_each_symbol_once() {
+        let mut p = Pool::new();
+        let (x, y, z) = syms(&mut p);
+        let s = p.add2(x, y);
+        let c = p.func(Func::Sin, s);
+        let a = p.mul2(c, x);
+        assert_eq!(p.symbols_in(&[a]), vec![SymId(0), SymId(1)]);
+        assert_eq!(p.symbols_in(&[a, z]), vec![SymId(0), SymId(1), SymId(2)]);
+        let k = p.num(Num::int(3));
+        assert!(p.symbols_in(&[k]).is_empty());
+    }
 
     fn syms(p: &mut Pool) -> (ExprId, ExprId, ExprId) {
         (

@@ -29,7 +29,7 @@ pub enum Op {
 }
 
 /// A straight-line program computing several expressions.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Tape {
     /// Operations in evaluation order; operation `i` writes slot `i`.
     pub ops: Vec<Op>,
@@ -104,6 +104,150 @@ impl Tape {
     }
 }
 
+/// Text form of a tape: what an FMU carries in `resources/` (see
+/// [`Tape::to_text`]).
+pub const TEXT_HEADER: &str = "eom-tape 1";
+
+impl Tape {
+    /// The tape as text, one operation a line after the header
+    /// [`TEXT_HEADER`], then `out` with the output slots. Each line is a
+    /// letter and its fields: `c VALUE` constant, `s ID` symbol, `a C0 (K SLOT)*`
+    /// sum, `m C (SLOT EXP)*` product (exponent `N` or `N/D` exact, else a
+    /// float), `p BASE EXP` power, `f NAME SLOT` function, `t Y X` atan2.
+    /// Floats are written so that they read back bit for bit.
+    pub fn to_text(&self) -> String {
+        use std::fmt::Write;
+        let mut s = String::with_capacity(self.ops.len() * 16);
+        s.push_str(TEXT_HEADER);
+        s.push('\n');
+        for op in &self.ops {
+            match op {
+                Op::Const(c) => writeln!(s, "c {c:?}"),
+                Op::Sym(y) => writeln!(s, "s {}", y.0),
+                Op::Add(c, ts) => write!(s, "a {c:?}")
+                    .and_then(|_| ts.iter().try_for_each(|(k, i)| write!(s, " {k:?} {i}")))
+                    .and_then(|_| writeln!(s)),
+                Op::Mul(c, fs) => write!(s, "m {c:?}")
+                    .and_then(|_| {
+                        fs.iter().try_for_each(|(i, k)| match k {
+                            Num::Rat(n, 1) => write!(s, " {i} {n}"),
+                            Num::Rat(n, d) => write!(s, " {i} {n}/{d}"),
+                            Num::Float(x) => write!(s, " {i} {x:?}"),
+                        })
+                    })
+                    .and_then(|_| writeln!(s)),
+                Op::Pow(a, b) => writeln!(s, "p {a} {b}"),
+                Op::Fn(f, a) => writeln!(s, "f {} {a}", f.name()),
+                Op::Atan2(a, b) => writeln!(s, "t {a} {b}"),
+            }
+            .expect("writing to a String");
+        }
+        s.push_str("out");
+        for o in &self.outputs {
+            s.push(' ');
+            s.push_str(&o.to_string());
+        }
+        s.push('\n');
+        s
+    }
+
+    /// Reads [`Tape::to_text`] back, checking that every operand is an
+    /// earlier slot and every symbol below `n_symbols`; an error names the
+    /// line (1-based) and what is wrong.
+    pub fn from_text(text: &str, n_symbols: usize) -> Result<Tape, String> {
+        let mut lines = text.lines().enumerate();
+        match lines.next() {
+            Some((_, h)) if h == TEXT_HEADER => {}
+            _ => return Err(format!("line 1: expected the header `{TEXT_HEADER}`")),
+        }
+        let mut ops = Vec::new();
+        for (n, line) in lines {
+            let at = |m: String| format!("line {}: {m}", n + 1);
+            let mut f = line.split_ascii_whitespace();
+            let tag = f.next().ok_or_else(|| at("empty line".into()))?;
+            let fields: Vec<&str> = f.collect();
+            let here = ops.len();
+            let slot = |t: &str| -> Result<usize, String> {
+                match t.parse::<usize>() {
+                    Ok(i) if i < here => Ok(i),
+                    Ok(i) => Err(at(format!("slot {i} is not an earlier operation"))),
+                    Err(_) => Err(at(format!("expected a slot number, found `{t}`"))),
+                }
+            };
+            let float = |t: &str| -> Result<f64, String> {
+                t.parse::<f64>().map_err(|_| at(format!("expected a number, found `{t}`")))
+            };
+            let arity = |k: usize| -> Result<(), String> {
+                if fields.len() == k {
+                    Ok(())
+                } else {
+                    Err(at(format!("`{tag}` takes {k} fields, found {}", fields.len())))
+                }
+            };
+            let op = match tag {
+                "out" => {
+                    let outputs = fields.iter().map(|t| slot(t)).collect::<Result<Vec<_>, _>>()?;
+                    return Ok(Tape { ops, outputs });
+                }
+                "c" => {
+                    arity(1)?;
+                    Op::Const(float(fields[0])?)
+                }
+                "s" => {
+                    arity(1)?;
+                    match fields[0].parse::<u32>() {
+                        Ok(y) if (y as usize) < n_symbols => Op::Sym(SymId(y)),
+                        _ => return Err(at(format!("`{}` is not a symbol below {n_symbols}", fields[0]))),
+                    }
+                }
+                "a" | "m" if fields.is_empty() || fields.len().is_multiple_of(2) => {
+                    return Err(at(format!("`{tag}` takes a coefficient and pairs")));
+                }
+                "a" => Op::Add(
+                    float(fields[0])?,
+                    fields[1..].chunks(2).map(|p| Ok((float(p[0])?, slot(p[1])?))).collect::<Result<_, String>>()?,
+                ),
+                "m" => Op::Mul(
+                    float(fields[0])?,
+                    fields[1..]
+                        .chunks(2)
+                        .map(|p| {
+                            let k = match p[1].split_once('/') {
+                                Some((a, b)) => match (a.parse::<i128>(), b.parse::<i128>()) {
+                                    (Ok(a), Ok(b)) if b > 0 => Num::rat(a, b),
+                                    _ => return Err(at(format!("bad exponent `{}`", p[1]))),
+                                },
+                                None => match p[1].parse::<i128>() {
+                                    Ok(a) => Num::int(a),
+                                    Err(_) => Num::float(float(p[1])?),
+                                },
+                            };
+                            Ok((slot(p[0])?, k))
+                        })
+                        .collect::<Result<_, String>>()?,
+                ),
+                "p" => {
+                    arity(2)?;
+                    Op::Pow(slot(fields[0])?, slot(fields[1])?)
+                }
+                "f" => {
+                    arity(2)?;
+                    let func =
+                        Func::from_name(fields[0]).ok_or_else(|| at(format!("unknown function `{}`", fields[0])))?;
+                    Op::Fn(func, slot(fields[1])?)
+                }
+                "t" => {
+                    arity(2)?;
+                    Op::Atan2(slot(fields[0])?, slot(fields[1])?)
+                }
+                other => return Err(at(format!("unknown operation `{other}`"))),
+            };
+            ops.push(op);
+        }
+        Err("the tape ends without its `out` line".into())
+    }
+}
+
 /// The tape that generated code and the interpreter run: the roots with
 /// common factors pulled out of their sums ([`crate::simplify::factor`], on
 /// a copy of the pool), then common-subexpression eliminated.
@@ -162,5 +306,35 @@ mod tests {
         let out = tape.eval(&[0.3, 0.4], &mut Vec::new());
         assert!((out[0] - 0.7f64.cos() * 0.3).abs() < 1e-15);
         assert!((out[1] - 0.7f64.cos() * 0.4).abs() < 1e-15);
+    }
+
+    #[test]
+    fn text_form_reads_back_bit_for_bit() {
+        let mut p = Pool::new();
+        let x = p.symbol_expr("x", SymKind::Free(0));
+        let y = p.symbol_expr("y", SymKind::Free(1));
+        let third = p.num(Num::rat(1, 3));
+        let s = p.add2(x, third);
+        let c = p.func(Func::Cos, s);
+        let k = p.num(Num::rat(-3, 2));
+        let h = p.pow(x, k);
+        let a = p.mul2(c, h);
+        let t = p.atan2(a, y);
+        let w = p.pow(y, x);
+        let tape = Tape::build(&p, &[a, t, w]);
+        let back = Tape::from_text(&tape.to_text(), 2).unwrap();
+        assert_eq!(back, tape);
+        assert_eq!(back.eval(&[0.7, 1.3], &mut Vec::new()), tape.eval(&[0.7, 1.3], &mut Vec::new()));
+    }
+
+    #[test]
+    fn text_form_errors_name_the_line() {
+        let e = Tape::from_text("eom-tape 1\ns 0\na 1.0 2.0 1\nout 1\n", 1).unwrap_err();
+        assert!(e.starts_with("line 3:") && e.contains("slot 1"), "{e}");
+        let e = Tape::from_text("eom-tape 1\ns 5\nout 0\n", 2).unwrap_err();
+        assert!(e.starts_with("line 2:") && e.contains("symbol"), "{e}");
+        let e = Tape::from_text("eom-tape 1\nc 1.0\n", 0).unwrap_err();
+        assert!(e.contains("ends without"), "{e}");
+        assert!(Tape::from_text("junk", 0).unwrap_err().starts_with("line 1:"));
     }
 }

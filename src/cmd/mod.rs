@@ -5,6 +5,7 @@ pub mod derive;
 pub mod disperse;
 pub mod eval;
 pub mod fly;
+pub mod fmu;
 pub mod simulate;
 pub mod stability;
 pub mod tank;

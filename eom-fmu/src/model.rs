@@ -1,0 +1,184 @@
+//! The generic evaluator: a derived model's tape and description, read from
+//! an FMU's `resources/`, evaluated at a symbol vector.
+//!
+//! `M(q, p, t) der(w) = f(q, w, p, u, t)` and `der(q) = B(q) w` come out of
+//! one tape evaluation ([`eom_symbolic::equations::split_outputs`]); the
+//! accelerations are the Cholesky solve of `M`, as in `eom simulate`.
+//! States in a unit-norm group (quaternions) are evaluated normalized,
+//! so a drift of the importer's integrator never reaches the equations.
+
+use crate::description::{DESCRIPTION_FILE, Description, TAPE_FILE};
+use eom_runtime::{EvalError, SINGULARITY_MARGIN, System, normalize_groups, solve_spd};
+use eom_symbolic::equations::{Values, split_outputs};
+use eom_symbolic::tape::Tape;
+use nalgebra::{DMatrix, DVector};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::Path;
+
+/// A loaded model.
+#[derive(Debug)]
+pub struct TapeModel {
+    /// Its description.
+    pub desc: Description,
+    tape: Tape,
+    by_vr: HashMap<u32, usize>,
+    work: RefCell<Vec<f64>>,
+}
+
+impl TapeModel {
+    /// Reads `resources/` (the description and the tape).
+    pub fn load(resources: &Path) -> Result<TapeModel, String> {
+        let read = |name: &str| {
+            std::fs::read_to_string(resources.join(name))
+                .map_err(|e| format!("cannot read `{}`: {e}", resources.join(name).display()))
+        };
+        let desc = Description::parse(&read(DESCRIPTION_FILE)?)?;
+        let tape = Tape::from_text(&read(TAPE_FILE)?, desc.symbols).map_err(|e| format!("{TAPE_FILE}: {e}"))?;
+        TapeModel::new(desc, tape)
+    }
+
+    /// A model from its parts (checks that the tape has the outputs the
+    /// description's sizes ask for).
+    pub fn new(desc: Description, tape: Tape) -> Result<TapeModel, String> {
+        let (nq, nv) = (desc.nq, desc.nx() - desc.nq);
+        if tape.outputs.len() < nv * nv + nv + nq + 3 {
+            return Err(format!("{TAPE_FILE}: {} outputs, fewer than a model of this size has", tape.outputs.len()));
+        }
+        let mut by_vr = HashMap::new();
+        for (i, v) in desc.variables.iter().enumerate() {
+            if by_vr.insert(v.vr, i).is_some() {
+                return Err(format!("{DESCRIPTION_FILE}: value reference {} is used twice", v.vr));
+            }
+        }
+        Ok(TapeModel { desc, tape, by_vr, work: RefCell::new(Vec::new()) })
+    }
+
+    /// Number of coordinates.
+    pub fn nq(&self) -> usize {
+        self.desc.nq
+    }
+
+    /// Number of velocities.
+    pub fn nv(&self) -> usize {
+        self.desc.nx() - self.desc.nq
+    }
+
+    /// The variable of a value reference.
+    pub fn variable(&self, vr: u32) -> Option<usize> {
+        self.by_vr.get(&vr).copied()
+    }
+
+    /// The start vector of symbols: every parameter and input at its start.
+    pub fn start_symbols(&self) -> Vec<f64> {
+        let mut s = vec![0.0; self.desc.symbols];
+        for v in &self.desc.variables {
+            if let (crate::description::Role::Parameter(y) | crate::description::Role::Input(y), Some(x)) =
+                (v.role, v.start)
+            {
+                s[y as usize] = x;
+            }
+        }
+        s
+    }
+
+    /// The start state.
+    pub fn start_state(&self) -> Vec<f64> {
+        let mut x = vec![0.0; self.desc.nx()];
+        for v in &self.desc.variables {
+            if let (crate::description::Role::State(i), Some(s)) = (v.role, v.start) {
+                x[i] = s;
+            }
+        }
+        x
+    }
+
+    /// Writes time and state (unit-norm groups normalized) into `syms`.
+    pub fn load_state(&self, syms: &mut [f64], t: f64, x: &[f64]) {
+        let mut xn = x.to_vec();
+        let groups: Vec<&[usize]> = self.desc.norm_groups.iter().map(Vec::as_slice).collect();
+        normalize_groups(&mut xn, &groups);
+        syms[self.desc.time as usize] = t;
+        for (k, &s) in self.desc.states.iter().enumerate() {
+            syms[s as usize] = xn[k];
+        }
+    }
+
+    /// Evaluates the tape at `syms` and hands the split values to `f`.
+    pub fn with_values<R>(&self, syms: &[f64], f: impl FnOnce(Values<'_>) -> R) -> R {
+        let out = self.tape.eval(syms, &mut self.work.borrow_mut());
+        f(split_outputs(&out, self.nq(), self.nv()))
+    }
+
+    /// `der(x)` at `syms` (time and state already loaded): the rates, then
+    /// the accelerations of `M der(w) = f`. Fails on a kinematic
+    /// singularity (gimbal lock), a mass matrix that is not positive
+    /// definite, or a non-finite result.
+    pub fn derivatives(&self, syms: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
+        let (nq, nv) = (self.nq(), self.nv());
+        self.with_values(syms, |v| {
+            if v.margin.is_nan() || v.margin.abs() < SINGULARITY_MARGIN {
+                return Err(EvalError::KinematicSingularity { margin: v.margin });
+            }
+            let a = solve_spd(DMatrix::from_row_slice(nv, nv, v.mass), &DVector::from_column_slice(v.forces))?;
+            dx[..nq].copy_from_slice(v.rates);
+            dx[nq..].copy_from_slice(a.as_slice());
+            if let Some(i) = dx.iter().position(|d| !d.is_finite()) {
+                return Err(EvalError::NonFinite { what: format!("der(x)[{i}]") });
+            }
+            Ok(())
+        })
+    }
+}
+
+/// The model with parameters and inputs held (a co-simulation step: inputs
+/// are constant over a communication step), as a [`System`].
+pub struct Held<'a> {
+    /// The model.
+    pub model: &'a TapeModel,
+    /// Symbol values (parameters and inputs); time and state are set per
+    /// evaluation.
+    pub syms: RefCell<Vec<f64>>,
+}
+
+impl System for Held<'_> {
+    fn nq(&self) -> usize {
+        self.model.nq()
+    }
+    fn nv(&self) -> usize {
+        self.model.nv()
+    }
+    fn state_names(&self) -> Vec<String> {
+        let m = &self.model.desc;
+        let mut names = vec![String::new(); m.nx()];
+        for v in &m.variables {
+            if let crate::description::Role::State(i) = v.role {
+                names[i] = v.name.clone();
+            }
+        }
+        names
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
+        let mut s = self.syms.borrow_mut();
+        self.model.load_state(&mut s, t, x);
+        self.model.derivatives(&s, dx)
+    }
+    fn energy(&self, t: f64, x: &[f64]) -> Result<eom_runtime::Energy, EvalError> {
+        let mut s = self.syms.borrow_mut();
+        self.model.load_state(&mut s, t, x);
+        Ok(self.model.with_values(&s, |v| eom_runtime::Energy {
+            kinetic: v.kinetic,
+            potential: v.potential,
+            dissipation: v.dissipation,
+        }))
+    }
+    fn margin(&self, t: f64, x: &[f64]) -> Result<f64, EvalError> {
+        let mut s = self.syms.borrow_mut();
+        self.model.load_state(&mut s, t, x);
+        Ok(self.model.with_values(&s, |v| v.margin))
+    }
+    fn project(&self, x: &mut [f64]) -> bool {
+        let groups: Vec<&[usize]> = self.model.desc.norm_groups.iter().map(Vec::as_slice).collect();
+        normalize_groups(x, &groups)
+    }
+}

@@ -1,0 +1,87 @@
+//! `eom fmu`: exports a model file as an FMU (see [`eom::fmu`]).
+
+use super::{Fail, load, read};
+use eom::fmu::{Version, find_library, write};
+use eom::state::{Point, parse_state};
+use std::path::{Path, PathBuf};
+
+/// FMI version argument.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum FmiVersion {
+    /// FMI 3.0
+    #[value(name = "3")]
+    V3,
+    /// FMI 2.0
+    #[value(name = "2")]
+    V2,
+}
+
+/// The state file used when `--state` is not given: `states/NAME.json`
+/// beside the model file, if there is one.
+pub fn bundled_state(model: &Path) -> Option<PathBuf> {
+    let stem = model.file_stem()?;
+    let p = model.parent().unwrap_or(Path::new(".")).join("states").join(stem).with_extension("json");
+    p.is_file().then_some(p)
+}
+
+/// Runs `eom fmu`.
+pub fn run(model: &Path, state: Option<&Path>, fmi: FmiVersion, tolerance: f64, out: &Path) -> Result<(), Fail> {
+    if out.extension().and_then(|e| e.to_str()) != Some("fmu") {
+        return Err(Fail(2, format!("--out `{}` must name a file ending in .fmu", out.display())));
+    }
+    if let Ok(meta) = std::fs::metadata(out)
+        && !meta.is_file()
+    {
+        return Err(Fail(2, format!("--out `{}` exists and is not a regular file", out.display())));
+    }
+    if !(super::simulate::TOL_MIN..=super::simulate::TOL_MAX).contains(&tolerance) {
+        return Err(Fail(
+            2,
+            format!(
+                "--tolerance must be a number from {:e} to {:e}, got {tolerance}",
+                super::simulate::TOL_MIN,
+                super::simulate::TOL_MAX
+            ),
+        ));
+    }
+    let it = load(model)?;
+    let state = state.map(Path::to_path_buf).or_else(|| bundled_state(model));
+    let point = match &state {
+        Some(p) => parse_state(&it.eq, &read(p)?).map_err(|e| Fail(2, format!("{}: {e}", p.display())))?,
+        None => {
+            // No start values: zeros, unit quaternions at the identity.
+            let mut values = vec![0.0; it.eq.pool().symbols().len()];
+            let m = &it.eq.model;
+            let syms: Vec<_> =
+                m.coords.elements.iter().map(|c| c.sym).chain(m.velocities.iter().map(|v| v.sym)).collect();
+            for g in &it.eq.norm_groups {
+                values[syms[g[0]].0 as usize] = 1.0;
+            }
+            eprintln!(
+                "warning: no --state and no {}: parameters, inputs and states start at 0 (set them in the importer)",
+                Path::new("states").join(model.file_stem().unwrap_or_default()).with_extension("json").display()
+            );
+            Point { values, t: 0.0 }
+        }
+    };
+    let version = match fmi {
+        FmiVersion::V3 => Version::Fmi3,
+        FmiVersion::V2 => Version::Fmi2,
+    };
+    let lib = find_library().map_err(|e| Fail(1, e))?;
+    let ex = write(&it.eq, &point, version, tolerance, &lib, out).map_err(|e| Fail(1, e))?;
+    let size = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);
+    eprintln!(
+        "wrote {} (FMI {}, Model Exchange and Co-Simulation): {} states, {} variables, {} KiB{}",
+        out.display(),
+        match version {
+            Version::Fmi3 => "3.0",
+            Version::Fmi2 => "2.0",
+        },
+        ex.desc.nx(),
+        ex.desc.variables.len(),
+        size / 1024,
+        state.map(|p| format!(", start values from {}", p.display())).unwrap_or_default()
+    );
+    Ok(())
+}
