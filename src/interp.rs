@@ -3,7 +3,7 @@
 //! through the same derivation as the macro, so both agree.
 
 use crate::state::{Point, nest, velocity_table};
-use eom_runtime::{Energy, EvalError, SINGULARITY_MARGIN, System, normalize_groups, solve_spd};
+use eom_runtime::{Energy, EvalError, SINGULARITY_MARGIN, System, normalize_groups, solve_spd, taylor};
 use eom_symbolic::equations::{Equations, split_outputs};
 use eom_symbolic::error::Errors;
 use eom_symbolic::expr::SymId;
@@ -196,21 +196,11 @@ impl InterpSystem<'_> {
         }
         let dt = t - self.t0;
         for (p, rates) in &self.taylor {
-            // value and rates of a polynomial with the given derivatives at t0
-            let mut series: Vec<f64> =
+            // value and rates of the polynomial with the given derivatives at t0
+            let series: Vec<f64> =
                 std::iter::once(self.base[p.0 as usize]).chain(rates.iter().map(|r| self.base[r.0 as usize])).collect();
-            let n = series.len();
-            let mut vals = vec![0.0; n];
-            for (d, val) in vals.iter_mut().enumerate() {
-                let mut acc = 0.0;
-                let mut fact = 1.0;
-                for (k, c) in series.iter().enumerate().skip(d) {
-                    acc += c * dt.powi((k - d) as i32) / fact;
-                    fact *= (k - d + 1) as f64;
-                }
-                *val = acc;
-            }
-            series.clear();
+            let mut vals = vec![0.0; series.len()];
+            taylor(&series, dt, &mut vals);
             v[p.0 as usize] = vals[0];
             for (k, r) in rates.iter().enumerate() {
                 v[r.0 as usize] = vals[k + 1];

@@ -153,6 +153,27 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Write the launcher model's state file (parameters, rates, inputs,
+    /// coordinates, velocities: the JSON of eval, simulate and fmu) at a time
+    /// of a case's flight.
+    State {
+        /// Scenario file (TOML); the paper's launcher if absent.
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// The case flown.
+        #[arg(long, default_value = "nominal")]
+        case: String,
+        /// Time, s from lift-off.
+        #[arg(long, default_value_t = 0.0)]
+        at: f64,
+        /// Model whose keys to write (a launcher model with the flight's names or a
+        /// subset of them, e.g. fewer tanks or modes); models/launcher.eom if absent.
+        #[arg(long)]
+        model: Option<PathBuf>,
+        /// Output file (JSON).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// The equivalent pendulum model of a cylindrical tank (the paper's Eq. 1).
     #[command(allow_negative_numbers = true)]
     Tank {
@@ -258,6 +279,9 @@ fn run(cmd: Command) -> Result<(), Fail> {
         }
         Command::Fmu { model, state, fmi, tolerance, out } => {
             cmd::fmu::run(&model, state.as_deref(), fmi, tolerance, &out)
+        }
+        Command::State { scenario, case, at, model, out } => {
+            cmd::state::run(scenario.as_deref(), &case, at, model.as_deref(), &out)
         }
         Command::Merge { dirs, out, quiet } => cmd::disperse::merge(&dirs, &out, quiet),
         Command::Tank { diameter, fill_height, density, modes, acceleration, damping, json } => {

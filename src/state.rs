@@ -105,6 +105,55 @@ pub fn parse_state(eq: &Equations, text: &str) -> Result<Point, StateError> {
     Ok(Point { values, t })
 }
 
+/// A state file's JSON for `point` (the inverse of [`parse_state`]): every
+/// section the model declares, values in the shape of their families.
+pub fn to_json(eq: &Equations, point: &Point) -> Value {
+    let m = &eq.model;
+    let at = |s: SymId| point.values[s.0 as usize];
+    let section = |table: &Table, value: &dyn Fn(usize) -> Value| -> Value {
+        let mut o = serde_json::Map::new();
+        for f in &table.families {
+            let flat: Vec<Value> = (f.start..f.start + f.len()).map(value).collect();
+            o.insert(f.name.clone(), nest_values(&flat, &f.dims));
+        }
+        Value::Object(o)
+    };
+    let mut top = serde_json::Map::new();
+    top.insert("t".into(), serde_json::json!(point.t));
+    let mut put = |key: &str, v: Value| {
+        if v.as_object().is_some_and(|o| !o.is_empty()) {
+            top.insert(key.into(), v);
+        }
+    };
+    put("parameters", section(&m.params, &|k| serde_json::json!(at(m.params.elements[k].sym))));
+    let varying = Table {
+        families: m.params.families.iter().filter(|f| f.varying.is_some()).cloned().collect(),
+        elements: m.params.elements.clone(),
+    };
+    put(
+        "parameter_rates",
+        section(&varying, &|k| match m.param_rates[k].as_slice() {
+            [one] => serde_json::json!(at(*one)),
+            many => Value::Array(many.iter().map(|r| serde_json::json!(at(*r))).collect()),
+        }),
+    );
+    put("coordinates", section(&m.coords, &|k| serde_json::json!(at(m.coords.elements[k].sym))));
+    let vel = velocity_table(eq);
+    put("velocities", section(&vel, &|k| serde_json::json!(at(m.velocities[k].sym))));
+    put("inputs", section(&m.inputs, &|k| serde_json::json!(at(m.inputs.elements[k].sym))));
+    Value::Object(top)
+}
+
+fn nest_values(flat: &[Value], dims: &[usize]) -> Value {
+    match dims.split_first() {
+        None => flat[0].clone(),
+        Some((&n, rest)) => {
+            let per: usize = rest.iter().product();
+            Value::Array((0..n).map(|i| nest_values(&flat[i * per..(i + 1) * per], rest)).collect())
+        }
+    }
+}
+
 /// The velocities of a model as families keyed like state files: the
 /// quasi-velocity families, then the families of coordinates that keep
 /// their ordinary velocities (flat indices into the velocity list).
@@ -221,11 +270,6 @@ fn read_shape(v: &Value, dims: &[usize], key: &str, out: &mut Vec<f64>) -> Resul
 
 /// Nests a flat list in the shape of a family (for output).
 pub fn nest(flat: &[f64], dims: &[usize]) -> Value {
-    match dims.split_first() {
-        None => serde_json::json!(flat[0]),
-        Some((&n, rest)) => {
-            let per: usize = rest.iter().product();
-            Value::Array((0..n).map(|i| nest(&flat[i * per..(i + 1) * per], rest)).collect())
-        }
-    }
+    let values: Vec<Value> = flat.iter().map(|v| serde_json::json!(v)).collect();
+    nest_values(&values, dims)
 }

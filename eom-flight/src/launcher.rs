@@ -3,3 +3,7 @@
 #![allow(missing_docs)]
 
 eom_macros::model!(file = "../models/launcher.eom");
+
+/// The text of `models/launcher.eom`, the model compiled here (for the
+/// interpreter: `eom state` names its state files' keys after it).
+pub const MODEL_TEXT: &str = include_str!("../../models/launcher.eom");

@@ -76,6 +76,36 @@ pub(crate) fn fly_with(
     })
 }
 
+/// The flight of the case named `case` and its state at `at` s, flown
+/// from lift-off with the flight's own integrator settings (for
+/// [`Flight::model_values`]: a state file of the launcher model along the
+/// trajectory).
+pub fn state_at(sc: &Scenario, case: &str, at: f64) -> Result<(Flight, Vec<f64>), FlyError> {
+    let setup = |message: String| FlyError::Setup { case: case.to_string(), message };
+    let c = sc.cases.iter().find(|c| c.name == case).ok_or_else(|| {
+        setup(format!(
+            "no such case; the scenario has {}",
+            sc.cases.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+        ))
+    })?;
+    if !(0.0..=sc.flight.duration).contains(&at) {
+        return Err(setup(format!("time {at} s is outside the flight, 0 to {} s", sc.flight.duration)));
+    }
+    let flight = Flight::new(sc, c, steering(sc)?).map_err(setup)?;
+    let x0 = flight.initial_state();
+    if at == 0.0 {
+        return Ok((flight, x0));
+    }
+    let mut last = x0.clone();
+    let opts = Options { output_step: None, ..options(sc) };
+    integrate(&flight, 0.0, &x0, at, &opts, &mut |_, x| {
+        last.copy_from_slice(x);
+        Ok(())
+    })
+    .map_err(|error| FlyError::Simulation { case: case.to_string(), error: Box::new(error) })?;
+    Ok((flight, last))
+}
+
 /// Flies `case` with `steering`; `progress` is called with the time reached.
 pub fn fly_case(
     sc: &Scenario,

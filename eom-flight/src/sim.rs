@@ -378,6 +378,59 @@ impl Flight {
         (p, r)
     }
 
+    /// Every symbol value of the launcher model at `(t, x)` of this flight,
+    /// by the model's names (`ms[0,1]`, `der(ms[0,1])`, `der(der(ms[0,1]))`,
+    /// `psi_z[1,2]`, `der(psi_z[1,2])`, `u`, `Fx`, ...): the parameters and
+    /// rates from the schedule, the inputs (thrust, control, aerodynamic
+    /// forces and gravity) from the closed loop, the coordinates and
+    /// velocities from the state (unit quaternion). What `eom state` writes
+    /// as a state file, for `eom eval`, `eom simulate` and `eom fmu`.
+    pub fn model_values(&self, t: f64, x: &[f64]) -> Vec<(String, f64)> {
+        let s = self.schedule.at(t);
+        let (frozen, g_ned) = self.frozen(t, x, &s);
+        let lp = closed_loop(&self.sc, &frozen, &Self::loop_state(x), None);
+        let (p, r) = self.parameters(&s, lp.axial_acceleration.max(1.0));
+        let u = Self::inputs(&lp, &g_ned);
+        let (qv, wv) = Self::model_state(x);
+        let mut out = Vec::new();
+        let to_value = |v: serde_json::Result<serde_json::Value>| v.unwrap_or(serde_json::Value::Null);
+        let params = to_value(serde_json::to_value(&p));
+        flatten_named(&params, &mut out, |n| n.to_string());
+        let rates = to_value(serde_json::to_value(&r));
+        if let (serde_json::Value::Object(rm), serde_json::Value::Object(pm)) = (&rates, &params) {
+            for (name, v) in rm {
+                let depth = |mut v: &serde_json::Value| {
+                    let mut d = 0;
+                    while let serde_json::Value::Array(a) = v {
+                        d += 1;
+                        v = &a[0];
+                    }
+                    d
+                };
+                let orders = depth(v) > pm.get(name).map(depth).unwrap_or(0);
+                let mut flat = Vec::new();
+                flatten(v, &mut Vec::new(), &mut flat);
+                for (idx, val) in flat {
+                    let (elem, order) = if orders { (&idx[..idx.len() - 1], idx[idx.len() - 1] + 1) } else { (&idx[..], 1) };
+                    let mut n = element(name, elem);
+                    for _ in 0..order {
+                        n = format!("der({n})");
+                    }
+                    out.push((n, val));
+                }
+            }
+        }
+        flatten_named(&to_value(serde_json::to_value(&u)), &mut out, |n| n.to_string());
+        for (i, name) in Launcher::COORDINATES.iter().enumerate() {
+            out.push((name.to_string(), qv[i]));
+        }
+        for (i, name) in Launcher::VELOCITIES.iter().enumerate() {
+            let n = if Launcher::COORDINATES.contains(name) { format!("der({name})") } else { name.to_string() };
+            out.push((n, wv[i]));
+        }
+        out
+    }
+
     /// `M a = f` with the locked velocities held at zero acceleration: their
     /// rows and columns are replaced by those of the identity and their
     /// forces by zero, so that the free accelerations solve `M_ff a_f = f_f`
@@ -445,5 +498,39 @@ impl System for Flight {
             }
         }
         changed
+    }
+}
+
+/// `name[i,j]` (or `name` without indices).
+fn element(name: &str, idx: &[usize]) -> String {
+    if idx.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name}[{}]", idx.iter().map(usize::to_string).collect::<Vec<_>>().join(","))
+    }
+}
+
+/// The numbers of a nested JSON array with their index paths.
+fn flatten(v: &serde_json::Value, at: &mut Vec<usize>, out: &mut Vec<(Vec<usize>, f64)>) {
+    match v {
+        serde_json::Value::Array(a) => {
+            for (i, e) in a.iter().enumerate() {
+                at.push(i);
+                flatten(e, at, out);
+                at.pop();
+            }
+        }
+        other => out.push((at.clone(), other.as_f64().unwrap_or(f64::NAN))),
+    }
+}
+
+/// The elements of a struct serialized as a JSON object of (nested) arrays.
+fn flatten_named(v: &serde_json::Value, out: &mut Vec<(String, f64)>, name: impl Fn(&str) -> String) {
+    if let serde_json::Value::Object(m) = v {
+        for (k, e) in m {
+            let mut flat = Vec::new();
+            flatten(e, &mut Vec::new(), &mut flat);
+            out.extend(flat.into_iter().map(|(idx, val)| (element(&name(k), &idx), val)));
+        }
     }
 }

@@ -37,6 +37,11 @@ pub struct Description {
     pub nq: usize,
     /// Unit-norm groups: indices into the state (unit quaternions).
     pub norm_groups: Vec<Vec<usize>>,
+    /// Time-varying parameters: the symbols of each one's value then its
+    /// rates. Over a co-simulation step each follows the Taylor polynomial
+    /// of the value and rates set at the step's start (as in `eom
+    /// simulate`); Model Exchange takes them as the importer sets them.
+    pub taylor: Vec<Vec<u32>>,
     /// Every variable, in `modelDescription.xml` order.
     pub variables: Vec<Variable>,
     /// Default relative and absolute tolerance of the co-simulation
@@ -114,6 +119,9 @@ impl Description {
             if !ok {
                 return Err(format!("{DESCRIPTION_FILE}: variable `{}` is out of range", v.name));
             }
+        }
+        if !d.taylor.iter().flatten().all(|&s| sym_ok(s)) {
+            return Err(format!("{DESCRIPTION_FILE}: a time-varying parameter's symbol is out of range"));
         }
         if d.norm_groups.iter().flatten().any(|&i| i >= d.nq) {
             return Err(format!("{DESCRIPTION_FILE}: a unit-norm group is out of range"));

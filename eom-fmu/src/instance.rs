@@ -13,7 +13,6 @@
 use crate::description::Role;
 use crate::model::{Held, TapeModel};
 use eom_runtime::{Method, Options, integrate};
-use std::cell::RefCell;
 use std::path::Path;
 
 /// Model Exchange or Co-Simulation.
@@ -359,7 +358,7 @@ impl Instance {
     }
 
     fn state_text(&self) -> String {
-        let held = Held { model: &self.model, syms: RefCell::new(Vec::new()) };
+        let held = Held::new(&self.model, self.syms.clone(), self.t);
         let names = eom_runtime::System::state_names(&held);
         let parts: Vec<String> = names.iter().zip(&self.x).map(|(n, v)| format!("{n} = {v}")).collect();
         format!("state {}", parts.join(", "))
@@ -373,8 +372,11 @@ impl Instance {
     }
 
     /// One co-simulation step from `t` to `t + h` with Dormand–Prince 5(4)
-    /// at the instance's tolerance, inputs held; unit-norm groups are
-    /// renormalized after every accepted step, as in `eom simulate`.
+    /// at the instance's tolerance: inputs held, time-varying parameters
+    /// along the Taylor polynomial of their value and rates at `t` (see
+    /// [`Held`]), and left at their values and rates at `t + h`; unit-norm
+    /// groups are renormalized after every accepted step, as in `eom
+    /// simulate`. A failed step leaves the instance at `t`.
     pub fn do_step(&mut self, func: &str, t: f64, h: f64) -> Outcome {
         self.cs(func)?;
         self.expect(func, &[Mode::Step])?;
@@ -384,7 +386,7 @@ impl Instance {
         if !t.is_finite() || (t - self.t).abs() > 1e-9 * (1.0 + self.t.abs()) {
             return Err(Fault(format!("{func}: the step starts at {t} s, but the instance is at {} s", self.t)));
         }
-        let held = Held { model: &self.model, syms: RefCell::new(self.syms.clone()) };
+        let held = Held::new(&self.model, self.syms.clone(), self.t);
         let opts = Options {
             method: Method::dopri5(self.tolerance),
             output_step: None,
@@ -399,6 +401,9 @@ impl Instance {
         .map_err(|e| Fault(format!("{func}: step from {} s to {} s failed: {e}", self.t, self.t + h)))?;
         self.x = last;
         self.t += h;
+        // the time-varying parameters move on with the step (the importer
+        // may set them anew before the next one)
+        self.model.advance(&mut self.syms, h);
         Ok(())
     }
 

@@ -104,6 +104,26 @@ impl TapeModel {
         }
     }
 
+    /// Moves the time-varying parameters of `syms` (values and rates) `dt`
+    /// seconds along the Taylor polynomial of their current values and
+    /// rates.
+    pub fn advance(&self, syms: &mut [f64], dt: f64) {
+        if dt == 0.0 {
+            return;
+        }
+        let mut c = Vec::new();
+        let mut out = Vec::new();
+        for group in &self.desc.taylor {
+            c.clear();
+            c.extend(group.iter().map(|&y| syms[y as usize]));
+            out.resize(c.len(), 0.0);
+            eom_runtime::taylor(&c, dt, &mut out);
+            for (&y, v) in group.iter().zip(&out) {
+                syms[y as usize] = *v;
+            }
+        }
+    }
+
     /// Evaluates the tape at `syms` and hands the split values to `f`.
     pub fn with_values<R>(&self, syms: &[f64], f: impl FnOnce(Values<'_>) -> R) -> R {
         let out = self.tape.eval(syms, &mut self.work.borrow_mut());
@@ -131,14 +151,34 @@ impl TapeModel {
     }
 }
 
-/// The model with parameters and inputs held (a co-simulation step: inputs
-/// are constant over a communication step), as a [`System`].
+/// The model over one co-simulation step, as a [`System`]: inputs held at
+/// their values at the step's start `t0`, time-varying parameters along the
+/// Taylor polynomial of their value and rates at `t0`.
 pub struct Held<'a> {
     /// The model.
     pub model: &'a TapeModel,
-    /// Symbol values (parameters and inputs); time and state are set per
-    /// evaluation.
-    pub syms: RefCell<Vec<f64>>,
+    /// Symbol values (parameters, inputs, the time-varying parameters and
+    /// rates at `t0`).
+    pub base: Vec<f64>,
+    /// Start of the step, s.
+    pub t0: f64,
+    syms: RefCell<Vec<f64>>,
+}
+
+impl<'a> Held<'a> {
+    /// The step from `t0` with symbol values `base`.
+    pub fn new(model: &'a TapeModel, base: Vec<f64>, t0: f64) -> Held<'a> {
+        Held { model, syms: RefCell::new(base.clone()), base, t0 }
+    }
+
+    /// The symbol values at `(t, x)`.
+    fn load(&self, t: f64, x: &[f64]) -> std::cell::RefMut<'_, Vec<f64>> {
+        let mut s = self.syms.borrow_mut();
+        s.copy_from_slice(&self.base);
+        self.model.advance(&mut s, t - self.t0);
+        self.model.load_state(&mut s, t, x);
+        s
+    }
 }
 
 impl System for Held<'_> {
@@ -159,13 +199,11 @@ impl System for Held<'_> {
         names
     }
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
-        let mut s = self.syms.borrow_mut();
-        self.model.load_state(&mut s, t, x);
+        let s = self.load(t, x);
         self.model.derivatives(&s, dx)
     }
     fn energy(&self, t: f64, x: &[f64]) -> Result<eom_runtime::Energy, EvalError> {
-        let mut s = self.syms.borrow_mut();
-        self.model.load_state(&mut s, t, x);
+        let s = self.load(t, x);
         Ok(self.model.with_values(&s, |v| eom_runtime::Energy {
             kinetic: v.kinetic,
             potential: v.potential,
@@ -173,8 +211,7 @@ impl System for Held<'_> {
         }))
     }
     fn margin(&self, t: f64, x: &[f64]) -> Result<f64, EvalError> {
-        let mut s = self.syms.borrow_mut();
-        self.model.load_state(&mut s, t, x);
+        let s = self.load(t, x);
         Ok(self.model.with_values(&s, |v| v.margin))
     }
     fn project(&self, x: &mut [f64]) -> bool {

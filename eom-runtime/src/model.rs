@@ -157,6 +157,22 @@ pub fn normalize_groups(x: &mut [f64], groups: &[&[usize]]) -> bool {
     changed
 }
 
+/// A quantity given by its value and rates at `t0`, `c = [y, ẏ, ÿ, ...]`,
+/// followed along its Taylor polynomial to `t0 + dt`: writes
+/// `out[d] = Σ_{k ≥ d} c[k] dtᵏ⁻ᵈ / (k − d)!`, the value and the same rates
+/// at `t0 + dt` (`out` as long as `c`).
+pub fn taylor(c: &[f64], dt: f64, out: &mut [f64]) {
+    for (d, o) in out.iter_mut().enumerate() {
+        let mut acc = 0.0;
+        let mut term = 1.0; // dt^(k-d) / (k-d)!
+        for (j, ck) in c.iter().skip(d).enumerate() {
+            acc += ck * term;
+            term *= dt / (j + 1) as f64;
+        }
+        *o = acc;
+    }
+}
+
 /// Everything one evaluation of a compiled model takes besides time.
 type Args<M, const NQ: usize, const NV: usize> = (
     SVector<f64, NQ>,
@@ -236,5 +252,28 @@ where
     fn margin(&self, t: f64, x: &[f64]) -> Result<f64, EvalError> {
         let (q, _, p, r, _) = self.point(t, x)?;
         Ok(M::kinematic_margin(t, &q, &p, &r))
+    }
+}
+
+#[cfg(test)]
+mod taylor_tests {
+    use super::taylor;
+
+    #[test]
+    fn taylor_follows_the_polynomial() {
+        // y = 2 + 3t − 0.5t² + t³/6 about t0: at dt = 0.4
+        let c = [2.0, 3.0, -1.0, 1.0];
+        let mut out = [0.0; 4];
+        taylor(&c, 0.4, &mut out);
+        let dt = 0.4f64;
+        let expect = [
+            2.0 + 3.0 * dt - 0.5 * dt * dt + dt.powi(3) / 6.0,
+            3.0 - dt + 0.5 * dt * dt,
+            -1.0 + dt,
+            1.0,
+        ];
+        for (a, b) in out.iter().zip(expect) {
+            assert!((a - b).abs() < 1e-14, "{a} {b}");
+        }
     }
 }

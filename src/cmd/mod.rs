@@ -8,6 +8,7 @@ pub mod fly;
 pub mod fmu;
 pub mod simulate;
 pub mod stability;
+pub mod state;
 pub mod tank;
 
 use eom::interp::Interpreter;

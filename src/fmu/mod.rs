@@ -46,9 +46,9 @@ pub const LIBRARY: &str = "libeom_fmu.so";
 /// Environment variable that names the library explicitly.
 pub const LIBRARY_VAR: &str = "EOM_FMU_LIBRARY";
 
-/// Finds the generic evaluator: `$EOM_FMU_LIBRARY`, else beside the `eom`
-/// executable (an installation), else in its `deps/` folder (where cargo
-/// builds it with `eom`).
+/// Finds the generic evaluator: `$EOM_FMU_LIBRARY`, else in the `deps/`
+/// folder beside the `eom` executable (where cargo builds it with `eom`,
+/// always in step with it), else beside the executable (an installation).
 pub fn find_library() -> Result<PathBuf, String> {
     if let Some(p) = std::env::var_os(LIBRARY_VAR) {
         let p = PathBuf::from(p);
@@ -56,10 +56,10 @@ pub fn find_library() -> Result<PathBuf, String> {
     }
     let exe = std::env::current_exe().map_err(|e| format!("cannot locate the eom executable: {e}"))?;
     let dir = exe.parent().unwrap_or(Path::new("."));
-    let candidates = [dir.join(LIBRARY), dir.join("deps").join(LIBRARY)];
+    let candidates = [dir.join("deps").join(LIBRARY), dir.join(LIBRARY)];
     candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
         format!(
-            "the FMU binary {LIBRARY} is not beside {} nor in its deps/ folder; build it with `cargo build --release -p eom-fmu` and copy it there, or set {LIBRARY_VAR}",
+            "the FMU binary {LIBRARY} is neither in the deps/ folder beside {} nor beside it; build it with `cargo build --release -p eom-fmu` and copy it there, or set {LIBRARY_VAR}",
             exe.display()
         )
     })

@@ -11,8 +11,10 @@
 //!   `der(e0)` of a coordinate whose rate is a kinematic expression;
 //! * parameters by name (constant, `causality="parameter"`), time-varying
 //!   parameters as inputs with their rates as further inputs, `der(m)` and
-//!   `der(m,2)` (the importer drives them; they are held over a
-//!   co-simulation step);
+//!   `der(m,2)` (the importer drives them; over a co-simulation step each
+//!   follows the Taylor polynomial of the value and rates set at the
+//!   step's start, as in `eom simulate`; in Model Exchange they are what
+//!   the importer sets);
 //! * the model's inputs by name;
 //! * outputs `kinetic_energy` (J), `potential_energy` (J),
 //!   `dissipation_function` (the Rayleigh function, W) and, for kinematics
@@ -211,6 +213,14 @@ pub fn exported(eq: &Equations, point: &Point, tolerance: f64) -> Result<Exporte
         states,
         nq,
         norm_groups: eq.norm_groups.clone(),
+        taylor: m
+            .params
+            .elements
+            .iter()
+            .zip(&m.param_rates)
+            .filter(|(_, r)| !r.is_empty())
+            .map(|(p, r)| std::iter::once(p.sym.0).chain(r.iter().map(|s| s.0)).collect())
+            .collect(),
         variables: vars,
         tolerance,
     };

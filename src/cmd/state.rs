@@ -1,0 +1,68 @@
+//! `eom state`: the launcher model's state file at a time of a case's
+//! flight (see [`eom::flight::sim::Flight::model_values`]).
+
+use super::{Fail, scenario};
+use eom::interp::Interpreter;
+use eom::state::{Point, to_json};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Runs `eom state`.
+pub fn run(scenario_path: Option<&Path>, case: &str, at: f64, model: Option<&Path>, out: &Path) -> Result<(), Fail> {
+    let sc = scenario(scenario_path)?;
+    let it = match model {
+        Some(m) => super::load(m)?,
+        None => Interpreter::from_text(eom::flight::launcher::MODEL_TEXT)
+            .map_err(|e| Fail(1, e.with_file("models/launcher.eom (built in)")))?,
+    };
+    if let Ok(meta) = std::fs::metadata(out)
+        && !meta.is_file()
+    {
+        return Err(Fail(2, format!("--out `{}` exists and is not a regular file", out.display())));
+    }
+    use eom::flight::error::FlyError;
+    let (flight, x) = eom::flight::run::state_at(&sc, case, at).map_err(|e| match e {
+        FlyError::Simulation { .. } | FlyError::Guard { .. } | FlyError::Io { .. } => Fail(1, e.to_string()),
+        e => Fail(2, e.to_string()),
+    })?;
+    let values: HashMap<String, f64> = flight.model_values(at, &x).into_iter().collect();
+    let eq = &it.eq;
+    let mut point = Point { values: vec![0.0; eq.pool().symbols().len()], t: at };
+    let mut missing = Vec::new();
+    for (i, s) in eq.pool().symbols().iter().enumerate() {
+        if i == eq.model.time.0 as usize {
+            point.values[i] = at;
+            continue;
+        }
+        match values.get(&s.name) {
+            Some(v) => point.values[i] = *v,
+            None if is_declared(eq, i) => missing.push(s.name.clone()),
+            None => {}
+        }
+    }
+    if !missing.is_empty() {
+        return Err(Fail(
+            2,
+            format!(
+                "the model has names the launcher flight does not give: {} (eom state fills models whose names are the launcher's)",
+                missing.join(", ")
+            ),
+        ));
+    }
+    let text = serde_json::to_string_pretty(&to_json(eq, &point)).map_err(|e| Fail(1, e.to_string()))?;
+    eom::flight::error::write_atomic(out, format!("{text}\n").as_bytes()).map_err(|e| Fail(2, e.to_string()))?;
+    eprintln!("wrote {} (case {case}, t = {at} s)", out.display());
+    Ok(())
+}
+
+/// True for a symbol a state file gives (parameter, rate, input, coordinate
+/// or velocity), false for internal symbols.
+fn is_declared(eq: &eom::symbolic::equations::Equations, i: usize) -> bool {
+    let m = &eq.model;
+    let s = eom::symbolic::expr::SymId(i as u32);
+    m.params.elements.iter().any(|e| e.sym == s)
+        || m.param_rates.iter().flatten().any(|r| *r == s)
+        || m.inputs.elements.iter().any(|e| e.sym == s)
+        || m.coords.elements.iter().any(|e| e.sym == s)
+        || m.velocities.iter().any(|v| v.sym == s)
+}
