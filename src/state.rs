@@ -273,3 +273,26 @@ pub fn nest(flat: &[f64], dims: &[usize]) -> Value {
     let values: Vec<Value> = flat.iter().map(|v| serde_json::json!(v)).collect();
     nest_values(&values, dims)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_written_state_reads_back_the_same() {
+        // families, a time-varying parameter with two rates, inputs
+        let src = "model R { index k in 0..2; parameters { m, L(t, 2), c[k] } inputs { F }
+            coordinates { x, th[k] } kinetic = 1/2*m*der(x)^2 + sum(k: 1/2*m*L^2*der(th[k])^2);
+            dissipation = sum(k: 1/2*c[k]*der(th[k])^2); forces { x: F } }";
+        let eq = eom_symbolic::equations::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+        let text = r#"{ "t": 1.5, "parameters": {"m": 2.0, "L": 0.7, "c": [0.1, 0.2]},
+            "parameter_rates": {"L": [0.01, -0.002]}, "inputs": {"F": 3.0},
+            "coordinates": {"x": 1.0, "th": [0.1, -0.2]}, "velocities": {"x": 0.5, "th": [0.0, 0.3]} }"#;
+        let p = parse_state(&eq, text).unwrap_or_else(|e| panic!("{e}"));
+        let written = to_json(&eq, &p);
+        let back = parse_state(&eq, &written.to_string()).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(back, p);
+        assert_eq!(written["parameter_rates"]["L"], serde_json::json!([0.01, -0.002]));
+        assert_eq!(written["velocities"]["th"], serde_json::json!([0.0, 0.3]));
+    }
+}

@@ -255,3 +255,39 @@ fn eval_refuses_non_finite_results() {
     assert_eq!(code, 1, "{out}{err}");
     assert!(err.contains("not finite: `energy.potential`") && out.is_empty(), "{err}");
 }
+
+#[test]
+fn state_writes_the_launcher_model_along_the_flight() {
+    let dir = std::env::temp_dir().join(format!("eom-state-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).ok();
+    let out = dir.join("lift-off.json");
+    let (code, _, err) = eom(&["state", "--case", "elastic_wind", "--out", out.to_str().unwrap_or("")]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&out).unwrap_or_default();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+    // standing vertical at lift-off: pitch 90°, so e0 = e2 = √½ for azimuth 0
+    // (or a rotation of it about the vertical); thrust along the body axis
+    let e = &v["coordinates"];
+    let norm: f64 = ["e0", "e1", "e2", "e3"].iter().map(|k| e[k].as_f64().unwrap_or(0.0).powi(2)).sum();
+    assert!((norm - 1.0).abs() < 1e-12, "{norm}");
+    assert!(v["inputs"]["Fx"].as_f64().unwrap_or(0.0) > 0.0, "{text}");
+    // gravity straight down in NED
+    assert!((v["inputs"]["gD"].as_f64().unwrap_or(0.0) - 9.8).abs() < 0.05, "{text}");
+    // the file is a state of the model: eval accepts it
+    let (code, _, err) = eom(&["eval", &model_path("models/launcher.eom"), "--state", out.to_str().unwrap_or("")]);
+    assert_eq!(code, 0, "{err}");
+    // an unknown case names the cases there are
+    let (code, _, err) = eom(&["state", "--case", "nope", "--out", out.to_str().unwrap_or("")]);
+    assert_eq!(code, 2);
+    assert!(err.contains("nominal"), "{err}");
+    // a model with names the flight does not give
+    let (code, _, err) = eom(&[
+        "state",
+        "--model",
+        &model_path("models/examples/double_pendulum.eom"),
+        "--out",
+        out.to_str().unwrap_or(""),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("th1"), "{err}");
+}

@@ -411,7 +411,8 @@ impl Flight {
                 let mut flat = Vec::new();
                 flatten(v, &mut Vec::new(), &mut flat);
                 for (idx, val) in flat {
-                    let (elem, order) = if orders { (&idx[..idx.len() - 1], idx[idx.len() - 1] + 1) } else { (&idx[..], 1) };
+                    let (elem, order) =
+                        if orders { (&idx[..idx.len() - 1], idx[idx.len() - 1] + 1) } else { (&idx[..], 1) };
                     let mut n = element(name, elem);
                     for _ in 0..order {
                         n = format!("der({n})");

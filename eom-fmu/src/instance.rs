@@ -90,6 +90,11 @@ impl Instance {
                 model.desc.token
             ));
         }
+        Ok(Instance::with_model(name, kind, model))
+    }
+
+    /// An instance of a loaded model.
+    pub fn with_model(name: &str, kind: Kind, model: TapeModel) -> Instance {
         let mut i = Instance {
             name: name.to_string(),
             kind,
@@ -102,7 +107,7 @@ impl Instance {
             logging: false,
         };
         i.reset();
-        Ok(i)
+        i
     }
 
     /// The current mode.

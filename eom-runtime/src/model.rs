@@ -266,12 +266,7 @@ mod taylor_tests {
         let mut out = [0.0; 4];
         taylor(&c, 0.4, &mut out);
         let dt = 0.4f64;
-        let expect = [
-            2.0 + 3.0 * dt - 0.5 * dt * dt + dt.powi(3) / 6.0,
-            3.0 - dt + 0.5 * dt * dt,
-            -1.0 + dt,
-            1.0,
-        ];
+        let expect = [2.0 + 3.0 * dt - 0.5 * dt * dt + dt.powi(3) / 6.0, 3.0 - dt + 0.5 * dt * dt, -1.0 + dt, 1.0];
         for (a, b) in out.iter().zip(expect) {
             assert!((a - b).abs() < 1e-14, "{a} {b}");
         }

@@ -103,3 +103,94 @@ pub fn write(
     }
     result.map(|()| ex)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::interp::Interpreter;
+    use crate::state::parse_state;
+    use eom_fmu::instance::{Instance, Kind};
+    use eom_fmu::model::TapeModel;
+    use eom_symbolic::tape::Tape;
+
+    fn instance(model: &str, state: &str, kind: Kind) -> Instance {
+        let it = Interpreter::from_text(model).unwrap_or_else(|e| panic!("{e:?}"));
+        let point = parse_state(&it.eq, state).unwrap_or_else(|e| panic!("{e}"));
+        let ex = exported(&it.eq, &point, 1e-11).unwrap_or_else(|e| panic!("{e}"));
+        let tape = Tape::from_text(&ex.tape_text, ex.desc.symbols).unwrap_or_else(|e| panic!("{e}"));
+        Instance::with_model("test", kind, TapeModel::new(ex.desc, tape).unwrap_or_else(|e| panic!("{e}")))
+    }
+
+    fn vr(i: &Instance, name: &str) -> u32 {
+        i.model.desc.variables.iter().find(|v| v.name == name).map(|v| v.vr).unwrap_or_else(|| panic!("no {name}"))
+    }
+
+    #[test]
+    fn co_simulation_steps_follow_the_harmonic_oscillator() {
+        // m x'' + k x = 0 from x0 = 0.1, v0 = 0: x = x0 cos(ωt), ω = √(k/m)
+        let mut i = instance(
+            "model Osc { parameters { m, k } coordinates { x } kinetic = 1/2*m*der(x)^2; potential = 1/2*k*x^2; }",
+            r#"{ "parameters": {"m": 2.0, "k": 8.0}, "coordinates": {"x": 0.1}, "velocities": {"x": 0.0} }"#,
+            Kind::CoSimulation,
+        );
+        i.setup("setup", None, 0.0).unwrap_or_else(|e| panic!("{e:?}"));
+        i.enter_initialization("enter").unwrap_or_else(|e| panic!("{e:?}"));
+        i.exit_initialization("exit").unwrap_or_else(|e| panic!("{e:?}"));
+        for n in 0..150 {
+            i.do_step("step", n as f64 * 0.01, 0.01).unwrap_or_else(|e| panic!("{e:?}"));
+        }
+        let mut out = [0.0; 3];
+        i.get_real("get", &[vr(&i, "x"), vr(&i, "der(x)"), vr(&i, "kinetic_energy")], &mut out)
+            .unwrap_or_else(|e| panic!("{e:?}"));
+        let (w, t) = (2.0f64, 1.5);
+        approx::assert_abs_diff_eq!(out[0], 0.1 * (w * t).cos(), epsilon = 1e-9);
+        approx::assert_abs_diff_eq!(out[1], -0.1 * w * (w * t).sin(), epsilon = 1e-9);
+        approx::assert_abs_diff_eq!(out[2], 0.5 * 2.0 * out[1] * out[1], epsilon = 1e-12);
+    }
+
+    #[test]
+    fn a_time_varying_mass_follows_its_rate_over_steps() {
+        // d/dt(m x') = F with m = m0 + ṁ t: the momentum m x' = m0 v0 + F t,
+        // so x'(t) = (m0 v0 + F t) / (m0 + ṁ t) (the FMU is given m and ṁ
+        // once, at the start, and F as an input held)
+        let mut i = instance(
+            "model Drain { parameters { m(t) } inputs { F } coordinates { x } kinetic = 1/2*m*der(x)^2; forces { x: F } }",
+            r#"{ "parameters": {"m": 100.0}, "parameter_rates": {"m": -20.0}, "inputs": {"F": 50.0},
+                 "coordinates": {"x": 0.0}, "velocities": {"x": 3.0} }"#,
+            Kind::CoSimulation,
+        );
+        i.setup("setup", None, 0.0).unwrap_or_else(|e| panic!("{e:?}"));
+        i.enter_initialization("enter").unwrap_or_else(|e| panic!("{e:?}"));
+        i.exit_initialization("exit").unwrap_or_else(|e| panic!("{e:?}"));
+        for n in 0..4 {
+            i.do_step("step", n as f64 * 0.5, 0.5).unwrap_or_else(|e| panic!("{e:?}"));
+        }
+        let mut out = [0.0; 3];
+        i.get_real("get", &[vr(&i, "der(x)"), vr(&i, "m"), vr(&i, "der(m)")], &mut out)
+            .unwrap_or_else(|e| panic!("{e:?}"));
+        let t = 2.0;
+        approx::assert_abs_diff_eq!(out[0], (100.0 * 3.0 + 50.0 * t) / (100.0 - 20.0 * t), epsilon = 1e-8);
+        approx::assert_abs_diff_eq!(out[1], 100.0 - 20.0 * t, epsilon = 1e-12);
+        approx::assert_abs_diff_eq!(out[2], -20.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn model_exchange_derivatives_are_the_equations() {
+        // the oscillator's acceleration −k x / m at a state set by the importer
+        let mut i = instance(
+            "model Osc { parameters { m, k } coordinates { x } kinetic = 1/2*m*der(x)^2; potential = 1/2*k*x^2; }",
+            r#"{ "parameters": {"m": 2.0, "k": 8.0}, "coordinates": {"x": 0.1}, "velocities": {"x": 0.0} }"#,
+            Kind::ModelExchange,
+        );
+        assert!(i.set_states("set", &[0.3, -1.0]).is_err(), "states are set in continuous-time mode only");
+        i.enter_initialization("enter").unwrap_or_else(|e| panic!("{e:?}"));
+        i.exit_initialization("exit").unwrap_or_else(|e| panic!("{e:?}"));
+        assert!(i.do_step("step", 0.0, 0.1).is_err(), "a Model Exchange instance does not step");
+        i.enter_continuous("cont").unwrap_or_else(|e| panic!("{e:?}"));
+        i.set_states("set", &[0.3, -1.0]).unwrap_or_else(|e| panic!("{e:?}"));
+        let dx = i.derivatives("der").unwrap_or_else(|e| panic!("{e:?}"));
+        assert_eq!(dx[0], -1.0);
+        approx::assert_relative_eq!(dx[1], -8.0 * 0.3 / 2.0, max_relative = 1e-15);
+        assert!(i.set_states("set", &[f64::NAN, 0.0]).is_err());
+    }
+}

@@ -20,6 +20,7 @@ import json
 import math
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -153,9 +154,11 @@ for name, (model, state, span) in MODELS.items():
             # parameters needs fine output points there; the FMU's
             # co-simulation follows their rates between communication points
             interval = 1e-4 if (sig is not None and kind == "ModelExchange") else 0.01
+            started = time.perf_counter()
             res = fmpy.simulate_fmu(str(fmu), fmi_type=kind, start_time=t0, stop_time=t0 + span,
                                     output_interval=interval, relative_tolerance=1e-12, input=sig,
                                     output=states + ["kinetic_energy"])
+            print(f"  ({kind}: {len(res)} output points in {time.perf_counter() - started:.1f} s)")
             compare(ref, res, states, f"FMI {version} {kind}")
             e = np.interp(ref["t"], res["time"], res["kinetic_energy"])
             check(np.max(np.abs(e - ref["T"]) / (1 + np.abs(ref["T"]))) <= TOL, f"FMI {version} {kind}: kinetic energy matches")
@@ -264,9 +267,10 @@ for version, cls in ((3, fmi3.FMU3Slave), (2, fmi2.FMU2Slave)):
         expect_error(lambda: f.setReal([vr["Fx"]], [float("nan")]), ["Fx", "not a finite number"], "FMI 2: NaN input")
     f.freeInstance()
 
-# a mass matrix that turns singular during a step: the reel pendulum's length
+# a mass matrix that degenerates during a step: the reel pendulum's length
 # reeled in to zero (L = 0.05 m, der(L) = -1 m/s: zero at 0.05 s, inside a
-# 0.1 s step)
+# 0.1 s step; the angular rate grows without bound before M = m L² is
+# exactly singular, so the step fails by its step limit, at that time)
 reel_state = WORK / "reel.json"
 reel_state.write_text(json.dumps({"parameters": {"m": 1.0, "g": 9.81, "L": 0.05}, "parameter_rates": {"L": -1.0},
                                   "coordinates": {"th": 0.3}, "velocities": {"th": 0.0}}))
@@ -281,7 +285,34 @@ for version, cls in ((3, fmi3.FMU3Slave), (2, fmi2.FMU2Slave)):
         f.setupExperiment(startTime=0.0)
         f.enterInitializationMode()
     f.exitInitializationMode()
-    expect_error(lambda: f.doStep(0.0, 0.1), ["step from 0 s", "t = "], f"FMI {version}: mass matrix singular during a step")
+    expect_error(lambda: f.doStep(0.0, 0.1), ["step from 0 s", "t = "], f"FMI {version}: the length reeled in to zero during a step (the step collapses)")
+    f.freeInstance()
+
+# a singular mass matrix in Model Exchange: the reel pendulum's length set to
+# zero (M = m L²), then the derivatives asked for
+dx_buf = np.zeros(2)
+for version, cls in ((3, fmi3.FMU3Model), (2, fmi2.FMU2Model)):
+    fmu = WORK / f"reel_pendulum-fmi{version}.fmu"
+    md, f, vr = open_fmu(fmu, cls)
+    if version == 3:
+        f.instantiate(logMessage=LOG3)
+        f.enterInitializationMode()
+        f.exitInitializationMode()
+        f.updateDiscreteStates()
+        f.enterContinuousTimeMode()
+        f.setFloat64([vr["L"]], [0.0])
+        expect_error(lambda: f.getContinuousStateDerivatives(dx_buf.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 2), ["mass matrix is singular", "t = 0 s", "th = 0.3"],
+                     "FMI 3 ME: singular mass matrix")
+    else:
+        f.instantiate(callbacks=callbacks2())
+        f.setupExperiment(startTime=0.0)
+        f.enterInitializationMode()
+        f.exitInitializationMode()
+        f.newDiscreteStates()
+        f.enterContinuousTimeMode()
+        f.setReal([vr["L"]], [0.0])
+        expect_error(lambda: f.getDerivatives(dx_buf.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 2), ["mass matrix is singular", "t = 0 s", "th = 0.3"],
+                     "FMI 2 ME: singular mass matrix")
     f.freeInstance()
 
 # gimbal lock: the Euler-angle rigid body pitched up through 90 degrees
