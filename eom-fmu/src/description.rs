@@ -38,9 +38,9 @@ pub struct Description {
     /// Unit-norm groups: indices into the state (unit quaternions).
     pub norm_groups: Vec<Vec<usize>>,
     /// Time-varying parameters: the symbols of each one's value then its
-    /// rates. Over a co-simulation step each follows the Taylor polynomial
-    /// of the value and rates set at the step's start (as in `eom
-    /// simulate`); Model Exchange takes them as the importer sets them.
+    /// rates. Each follows the Taylor polynomial of the value and rates
+    /// last set, from the time they were set (as `eom simulate` follows
+    /// the state file's).
     pub taylor: Vec<Vec<u32>>,
     /// Every variable, in `modelDescription.xml` order.
     pub variables: Vec<Variable>,

@@ -71,8 +71,11 @@ pub struct Instance {
     /// The model.
     pub model: TapeModel,
     mode: Mode,
-    /// Parameters and inputs (and scratch for time and state).
+    /// Parameters and inputs as last set (time-varying parameters: their
+    /// values and rates at `set_at`).
     syms: Vec<f64>,
+    /// For each time-varying parameter, when its value and rates were set.
+    set_at: Vec<f64>,
     x: Vec<f64>,
     t: f64,
     tolerance: f64,
@@ -99,6 +102,7 @@ impl Instance {
             name: name.to_string(),
             kind,
             syms: Vec::new(),
+            set_at: Vec::new(),
             x: Vec::new(),
             t: 0.0,
             tolerance: model.desc.tolerance,
@@ -118,6 +122,7 @@ impl Instance {
     /// Back to the start values, mode [`Mode::Instantiated`].
     pub fn reset(&mut self) {
         self.syms = self.model.start_symbols();
+        self.set_at = vec![0.0; self.model.desc.taylor.len()];
         self.x = self.model.start_state();
         self.t = 0.0;
         self.tolerance = self.model.desc.tolerance;
@@ -151,7 +156,20 @@ impl Instance {
             self.tolerance = tol.max(1e-14);
         }
         self.t = start;
+        self.set_at.fill(start);
         Ok(())
+    }
+
+    /// Parameters and inputs now: each time-varying parameter along the
+    /// Taylor polynomial of the value and rates last set, from when they
+    /// were set (so one left alone drains at its given rate, and one the
+    /// importer drives is what it drives).
+    fn current(&self) -> Vec<f64> {
+        let mut s = self.syms.clone();
+        for (g, &t) in self.set_at.iter().enumerate() {
+            self.model.advance_group(&mut s, g, self.t - t);
+        }
+        s
     }
 
     /// Enters initialization mode.
@@ -264,6 +282,13 @@ impl Instance {
             targets.push((var.role, v));
         }
         for (role, v) in targets {
+            if let Role::Input(s) = role
+                && let Some(g) = self.model.group_of(s)
+            {
+                // the parameter's other rates go on from where they are now
+                self.model.advance_group(&mut self.syms, g, self.t - self.set_at[g]);
+                self.set_at[g] = self.t;
+            }
             match role {
                 Role::Input(s) | Role::Parameter(s) => self.syms[s as usize] = v,
                 Role::State(i) => self.x[i] = v,
@@ -288,7 +313,7 @@ impl Instance {
         }
         let dx = if need_eval { Some(self.derivatives(func)?) } else { None };
         let energies = if need_eval {
-            let mut s = self.syms.clone();
+            let mut s = self.current();
             self.model.load_state(&mut s, self.t, &self.x);
             Some(self.model.with_values(&s, |v| [v.kinetic, v.potential, v.dissipation, v.margin]))
         } else {
@@ -298,7 +323,10 @@ impl Instance {
             let var = &self.model.desc.variables[i];
             *o = match var.role {
                 Role::Time => self.t,
-                Role::Parameter(s) | Role::Input(s) => self.syms[s as usize],
+                Role::Parameter(s) | Role::Input(s) => match self.model.group_of(s) {
+                    Some(_) => self.current()[s as usize],
+                    None => self.syms[s as usize],
+                },
                 Role::State(k) => self.x[k],
                 Role::Derivative(k) => dx.as_ref().expect("evaluated")[k],
                 Role::Kinetic => energies.expect("evaluated")[0],
@@ -353,7 +381,7 @@ impl Instance {
     /// The state derivatives at the current time, state and inputs.
     pub fn derivatives(&self, func: &str) -> Outcome<Vec<f64>> {
         self.expect(func, &[Mode::Initialization, Mode::Event, Mode::Continuous, Mode::Step, Mode::Terminated])?;
-        let mut s = self.syms.clone();
+        let mut s = self.current();
         self.model.load_state(&mut s, self.t, &self.x);
         let mut dx = vec![0.0; self.x.len()];
         self.model
@@ -378,8 +406,8 @@ impl Instance {
 
     /// One co-simulation step from `t` to `t + h` with Dormand–Prince 5(4)
     /// at the instance's tolerance: inputs held, time-varying parameters
-    /// along the Taylor polynomial of their value and rates at `t` (see
-    /// [`Held`]), and left at their values and rates at `t + h`; unit-norm
+    /// along the Taylor polynomial of their value and rates last set (see
+    /// [`Held`]); unit-norm
     /// groups are renormalized after every accepted step, as in `eom
     /// simulate`. A failed step leaves the instance at `t`.
     pub fn do_step(&mut self, func: &str, t: f64, h: f64) -> Outcome {
@@ -391,7 +419,7 @@ impl Instance {
         if !t.is_finite() || (t - self.t).abs() > 1e-9 * (1.0 + self.t.abs()) {
             return Err(Fault(format!("{func}: the step starts at {t} s, but the instance is at {} s", self.t)));
         }
-        let held = Held::new(&self.model, self.syms.clone(), self.t);
+        let held = Held::new(&self.model, self.current(), self.t);
         let opts = Options {
             method: Method::dopri5(self.tolerance),
             output_step: None,
@@ -406,9 +434,6 @@ impl Instance {
         .map_err(|e| Fault(format!("{func}: step from {} s to {} s failed: {e}", self.t, self.t + h)))?;
         self.x = last;
         self.t += h;
-        // the time-varying parameters move on with the step (the importer
-        // may set them anew before the next one)
-        self.model.advance(&mut self.syms, h);
         Ok(())
     }
 

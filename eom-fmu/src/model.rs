@@ -108,20 +108,28 @@ impl TapeModel {
     /// seconds along the Taylor polynomial of their current values and
     /// rates.
     pub fn advance(&self, syms: &mut [f64], dt: f64) {
+        for g in 0..self.desc.taylor.len() {
+            self.advance_group(syms, g, dt);
+        }
+    }
+
+    /// [`TapeModel::advance`] for time-varying parameter `g` alone.
+    pub fn advance_group(&self, syms: &mut [f64], g: usize, dt: f64) {
         if dt == 0.0 {
             return;
         }
-        let mut c = Vec::new();
-        let mut out = Vec::new();
-        for group in &self.desc.taylor {
-            c.clear();
-            c.extend(group.iter().map(|&y| syms[y as usize]));
-            out.resize(c.len(), 0.0);
-            eom_runtime::taylor(&c, dt, &mut out);
-            for (&y, v) in group.iter().zip(&out) {
-                syms[y as usize] = *v;
-            }
+        let group = &self.desc.taylor[g];
+        let c: Vec<f64> = group.iter().map(|&y| syms[y as usize]).collect();
+        let mut out = vec![0.0; c.len()];
+        eom_runtime::taylor(&c, dt, &mut out);
+        for (&y, v) in group.iter().zip(&out) {
+            syms[y as usize] = *v;
         }
+    }
+
+    /// The time-varying parameter whose value or rate symbol `s` is.
+    pub fn group_of(&self, s: u32) -> Option<usize> {
+        self.desc.taylor.iter().position(|g| g.contains(&s))
     }
 
     /// Evaluates the tape at `syms` and hands the split values to `f`.

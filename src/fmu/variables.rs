@@ -11,10 +11,10 @@
 //!   `der(e0)` of a coordinate whose rate is a kinematic expression;
 //! * parameters by name (constant, `causality="parameter"`), time-varying
 //!   parameters as inputs with their rates as further inputs, `der(m)` and
-//!   `der(m,2)` (the importer drives them; over a co-simulation step each
-//!   follows the Taylor polynomial of the value and rates set at the
-//!   step's start, as in `eom simulate`; in Model Exchange they are what
-//!   the importer sets);
+//!   `der(m,2)`: each follows the Taylor polynomial of the value and rates
+//!   last set, from the time they were set (left alone, the mass drains
+//!   at its given rate, as in `eom simulate`; driven, it is what the
+//!   importer drives), in Model Exchange and Co-Simulation alike;
 //! * the model's inputs by name;
 //! * outputs `kinetic_energy` (J), `potential_energy` (J),
 //!   `dissipation_function` (the Rayleigh function, W) and, for kinematics

@@ -34,12 +34,17 @@ WORK = Path(sys.argv[2])
 WORK.mkdir(parents=True, exist_ok=True)
 
 TOL = 1e-6
-# model file, state file, simulated span (s)
+# model file, state file, simulated span (s), whether fmpy drives the
+# time-varying parameters as inputs (else the FMU lets them follow the rates
+# of the state file, as eom simulate does)
 MODELS = {
-    "double_pendulum": ("models/examples/double_pendulum.eom", "tests/fmu/double_pendulum.json", 3.0),
-    "rigid_body_quat": ("models/examples/rigid_body_quat.eom", "models/states/rigid_body_quat.json", 3.0),
-    "slosh_cart": ("models/examples/slosh_cart.eom", "models/states/slosh_cart.json", 3.0),
-    "launcher_1x1": ("tests/models/launcher_1x1.eom", "tests/models/states/launcher_1x1.json", 1.0),
+    "double_pendulum": ("models/examples/double_pendulum.eom", "tests/fmu/double_pendulum.json", 3.0, False),
+    "rigid_body_quat": ("models/examples/rigid_body_quat.eom", "models/states/rigid_body_quat.json", 3.0, False),
+    "slosh_cart": ("models/examples/slosh_cart.eom", "models/states/slosh_cart.json", 3.0, False),
+    # the 1x1 launcher at 60 s of the elastic_wind case (eom state), driven
+    "launcher_1x1": ("tests/models/launcher_1x1.eom", "tests/models/states/launcher_1x1.json", 1.0, True),
+    # the 2x3x2 launcher at lift-off (its bundled state), left to drain
+    "launcher": ("models/launcher.eom", "models/states/launcher.json", 1.0, False),
 }
 failures = []
 
@@ -135,7 +140,7 @@ def compare(ref, res, states, label):
     check(worst <= TOL, f"{label}: states match eom simulate, worst {worst:.2e} relative ({worst_abs:.2e} absolute, {where})")
 
 
-for name, (model, state, span) in MODELS.items():
+for name, (model, state, span, drive) in MODELS.items():
     print(name)
     t0 = json.load(open(state)).get("t", 0.0)
     ref = reference(model, state, t0, span)
@@ -146,7 +151,7 @@ for name, (model, state, span) in MODELS.items():
         md = read_model_description(str(fmu))
         states = [d.variable.derivative.name for d in md.derivatives]
         check(states == ref.names[1:1 + len(states)], f"FMI {version}: states in the order of eom simulate")
-        sig = taylor_inputs(md, state, t0, span)
+        sig = taylor_inputs(md, state, t0, span) if drive else None
         for kind in ("ModelExchange", "CoSimulation"):
             # fmpy's Model Exchange driver sets continuous inputs at its output
             # points only (its CVode right-hand side does not interpolate them:
