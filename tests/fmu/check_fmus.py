@@ -219,6 +219,21 @@ def open_fmu(fmu, cls):
     return md, inst, vr
 
 
+def initialized(fmu, cls, version):
+    """An instance of `fmu` through fmpy's class `cls`, instantiated with the
+    logger above and out of initialization mode."""
+    md, f, vr = open_fmu(fmu, cls)
+    if version == 3:
+        f.instantiate(logMessage=LOG3)
+        f.enterInitializationMode()
+    else:
+        f.instantiate(callbacks=callbacks2())
+        f.setupExperiment(startTime=0.0)
+        f.enterInitializationMode()
+    f.exitInitializationMode()
+    return md, f, vr
+
+
 dp = WORK / "double_pendulum-fmi3.fmu"
 for version in (3, 2):
     fmu = WORK / f"double_pendulum-fmi{version}.fmu"
@@ -257,18 +272,11 @@ for version in (3, 2):
 # a non-finite input (the quaternion rigid body's force Fx)
 for version, cls in ((3, fmi3.FMU3Slave), (2, fmi2.FMU2Slave)):
     fmu = export("models/examples/rigid_body_quat.eom", "models/states/rigid_body_quat.json", version, "rigid_body_quat")
-    md, f, vr = open_fmu(fmu, cls)
+    md, f, vr = initialized(fmu, cls, version)
     if version == 3:
-        f.instantiate(logMessage=LOG3)
-        f.enterInitializationMode()
-        f.exitInitializationMode()
         expect_error(lambda: f.setFloat64([vr["Fx"]], [float("nan")]), ["Fx", "not a finite number"], "FMI 3: NaN input")
         expect_error(lambda: f.setFloat64([vr["Fx"]], [float("inf")]), ["Fx", "not a finite number"], "FMI 3: infinite input")
     else:
-        f.instantiate(callbacks=callbacks2())
-        f.setupExperiment(startTime=0.0)
-        f.enterInitializationMode()
-        f.exitInitializationMode()
         expect_error(lambda: f.setReal([vr["Fx"]], [float("nan")]), ["Fx", "not a finite number"], "FMI 2: NaN input")
     f.freeInstance()
 
@@ -281,15 +289,7 @@ reel_state.write_text(json.dumps({"parameters": {"m": 1.0, "g": 9.81, "L": 0.05}
                                   "coordinates": {"th": 0.3}, "velocities": {"th": 0.0}}))
 for version, cls in ((3, fmi3.FMU3Slave), (2, fmi2.FMU2Slave)):
     fmu = export("models/examples/reel_pendulum.eom", str(reel_state), version, "reel_pendulum")
-    md, f, vr = open_fmu(fmu, cls)
-    if version == 3:
-        f.instantiate(logMessage=LOG3)
-        f.enterInitializationMode()
-    else:
-        f.instantiate(callbacks=callbacks2())
-        f.setupExperiment(startTime=0.0)
-        f.enterInitializationMode()
-    f.exitInitializationMode()
+    md, f, vr = initialized(fmu, cls, version)
     expect_error(lambda: f.doStep(0.0, 0.1), ["step from 0 s", "t = "], f"FMI {version}: the length reeled in to zero during a step (the step collapses)")
     f.freeInstance()
 
@@ -298,21 +298,14 @@ for version, cls in ((3, fmi3.FMU3Slave), (2, fmi2.FMU2Slave)):
 dx_buf = np.zeros(2)
 for version, cls in ((3, fmi3.FMU3Model), (2, fmi2.FMU2Model)):
     fmu = WORK / f"reel_pendulum-fmi{version}.fmu"
-    md, f, vr = open_fmu(fmu, cls)
+    md, f, vr = initialized(fmu, cls, version)
     if version == 3:
-        f.instantiate(logMessage=LOG3)
-        f.enterInitializationMode()
-        f.exitInitializationMode()
         f.updateDiscreteStates()
         f.enterContinuousTimeMode()
         f.setFloat64([vr["L"]], [0.0])
         expect_error(lambda: f.getContinuousStateDerivatives(dx_buf.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 2), ["mass matrix is singular", "t = 0 s", "th = 0.3"],
                      "FMI 3 ME: singular mass matrix")
     else:
-        f.instantiate(callbacks=callbacks2())
-        f.setupExperiment(startTime=0.0)
-        f.enterInitializationMode()
-        f.exitInitializationMode()
         f.newDiscreteStates()
         f.enterContinuousTimeMode()
         f.setReal([vr["L"]], [0.0])
@@ -329,15 +322,7 @@ gl_state.write_text(json.dumps({
     "inputs": {"Fx": 0.0, "Fy": 0.0, "Fz": 0.0, "Mx": 0.0, "My": 0.0, "Mz": 0.0}}))
 for version, cls in ((3, fmi3.FMU3Slave), (2, fmi2.FMU2Slave)):
     fmu = export("models/examples/rigid_body.eom", str(gl_state), version, "rigid_body_euler")
-    md, f, vr = open_fmu(fmu, cls)
-    if version == 3:
-        f.instantiate(logMessage=LOG3)
-        f.enterInitializationMode()
-    else:
-        f.instantiate(callbacks=callbacks2())
-        f.setupExperiment(startTime=0.0)
-        f.enterInitializationMode()
-    f.exitInitializationMode()
+    md, f, vr = initialized(fmu, cls, version)
     expect_error(lambda: f.doStep(0.0, 0.2), ["singular"], f"FMI {version}: gimbal lock during a step")
     f.freeInstance()
 
