@@ -145,10 +145,13 @@ enum Command {
         /// FMI version.
         #[arg(long, value_enum, default_value = "3")]
         fmi: cmd::fmu::FmiVersion,
-        /// Default tolerance of the co-simulation integrator (Dormand–Prince 5(4),
-        /// relative and absolute; the parameter eom.tolerance in the FMU).
+        /// Default tolerance of the co-simulation integrator (relative and
+        /// absolute; the parameter eom.tolerance in the FMU).
         #[arg(long, default_value_t = 1e-9)]
         tolerance: f64,
+        /// The co-simulation integrator.
+        #[arg(long, value_enum, default_value = "dopri5")]
+        integrator: cmd::fmu::IntegratorName,
         /// Output file (*.fmu).
         #[arg(long)]
         out: PathBuf,
@@ -277,8 +280,8 @@ fn run(cmd: Command) -> Result<(), Fail> {
             let opts = cmd::disperse::Options { runs, seed, shard, shards, only, threads, quiet };
             cmd::disperse::run(scenario.as_deref(), &opts, &out)
         }
-        Command::Fmu { model, state, fmi, tolerance, out } => {
-            cmd::fmu::run(&model, state.as_deref(), fmi, tolerance, &out)
+        Command::Fmu { model, state, fmi, tolerance, integrator, out } => {
+            cmd::fmu::run(&model, state.as_deref(), fmi, tolerance, integrator, &out)
         }
         Command::State { scenario, case, at, model, out } => {
             cmd::state::run(scenario.as_deref(), &case, at, model.as_deref(), &out)

@@ -45,8 +45,22 @@ pub struct Description {
     /// Every variable, in `modelDescription.xml` order.
     pub variables: Vec<Variable>,
     /// Default relative and absolute tolerance of the co-simulation
-    /// integrator (Dormand–Prince 5(4)).
+    /// integrator.
     pub tolerance: f64,
+    /// The co-simulation integrator.
+    pub integrator: Integrator,
+}
+
+/// The integrator of a co-simulation step (eom's, `eom_runtime::integrate`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Dormand–Prince 5(4), adaptive, explicit.
+    #[default]
+    Dopri5,
+    /// Kværnø's ESDIRK 5(4), adaptive, implicit and L-stable: for stiff
+    /// models (fast, lightly damped bending modes).
+    Implicit,
 }
 
 /// One scalar variable.

@@ -10,7 +10,7 @@
 //! state; after a failed co-simulation step the state stays at the last
 //! communication point.
 
-use crate::description::Role;
+use crate::description::{Integrator, Role};
 use crate::model::{Held, TapeModel};
 use eom_runtime::{Method, Options, integrate};
 use std::path::Path;
@@ -404,8 +404,9 @@ impl Instance {
         Ok(())
     }
 
-    /// One co-simulation step from `t` to `t + h` with Dormand–Prince 5(4)
-    /// at the instance's tolerance: inputs held, time-varying parameters
+    /// One co-simulation step from `t` to `t + h` with the FMU's integrator
+    /// (Dormand–Prince 5(4) or the implicit ESDIRK) at the instance's
+    /// tolerance: inputs held, time-varying parameters
     /// along the Taylor polynomial of their value and rates last set (see
     /// [`Held`]); unit-norm
     /// groups are renormalized after every accepted step, as in `eom
@@ -421,7 +422,12 @@ impl Instance {
         }
         let held = Held::new(&self.model, self.current(), self.t);
         let opts = Options {
-            method: Method::dopri5(self.tolerance),
+            method: match self.model.desc.integrator {
+                Integrator::Dopri5 => Method::dopri5(self.tolerance),
+                Integrator::Implicit => {
+                    Method::Implicit { rtol: self.tolerance, atol: self.tolerance, h_max: f64::INFINITY }
+                }
+            },
             output_step: None,
             max_steps: 1_000_000,
             ..Options::default()

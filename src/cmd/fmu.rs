@@ -1,7 +1,7 @@
 //! `eom fmu`: exports a model file as an FMU (see [`eom::fmu`]).
 
 use super::{Fail, load, read};
-use eom::fmu::{Version, find_library, write};
+use eom::fmu::{Integrator, Version, find_library, write};
 use eom::state::{Point, parse_state};
 use std::path::{Path, PathBuf};
 
@@ -16,6 +16,15 @@ pub enum FmiVersion {
     V2,
 }
 
+/// Co-simulation integrator argument.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum IntegratorName {
+    /// Dormand–Prince 5(4), adaptive
+    Dopri5,
+    /// Kværnø ESDIRK 5(4) (implicit, L-stable), adaptive: for stiff models
+    Implicit,
+}
+
 /// The state file used when `--state` is not given: `states/NAME.json`
 /// beside the model file, if there is one.
 pub fn bundled_state(model: &Path) -> Option<PathBuf> {
@@ -25,7 +34,14 @@ pub fn bundled_state(model: &Path) -> Option<PathBuf> {
 }
 
 /// Runs `eom fmu`.
-pub fn run(model: &Path, state: Option<&Path>, fmi: FmiVersion, tolerance: f64, out: &Path) -> Result<(), Fail> {
+pub fn run(
+    model: &Path,
+    state: Option<&Path>,
+    fmi: FmiVersion,
+    tolerance: f64,
+    integrator: IntegratorName,
+    out: &Path,
+) -> Result<(), Fail> {
     if out.extension().and_then(|e| e.to_str()) != Some("fmu") {
         return Err(Fail(2, format!("--out `{}` must name a file ending in .fmu", out.display())));
     }
@@ -69,7 +85,11 @@ pub fn run(model: &Path, state: Option<&Path>, fmi: FmiVersion, tolerance: f64, 
         FmiVersion::V2 => Version::Fmi2,
     };
     let lib = find_library().map_err(|e| Fail(1, e))?;
-    let ex = write(&it.eq, &point, version, tolerance, &lib, out).map_err(|e| Fail(1, e))?;
+    let integrator = match integrator {
+        IntegratorName::Dopri5 => Integrator::Dopri5,
+        IntegratorName::Implicit => Integrator::Implicit,
+    };
+    let ex = write(&it.eq, &point, version, tolerance, integrator, &lib, out).map_err(|e| Fail(1, e))?;
     let size = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);
     eprintln!(
         "wrote {} (FMI {}, Model Exchange and Co-Simulation): {} states, {} variables, {} KiB{}",

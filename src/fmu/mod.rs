@@ -16,6 +16,7 @@ pub mod variables;
 pub mod xml;
 
 use crate::state::Point;
+pub use eom_fmu::description::Integrator;
 use eom_fmu::description::{DESCRIPTION_FILE, TAPE_FILE};
 use eom_symbolic::equations::Equations;
 use std::io::Write;
@@ -72,10 +73,11 @@ pub fn write(
     point: &Point,
     version: Version,
     tolerance: f64,
+    integrator: Integrator,
     library: &Path,
     out: &Path,
 ) -> Result<Exported, String> {
-    let ex = exported(eq, point, tolerance)?;
+    let ex = exported(eq, point, tolerance, integrator)?;
     let lib = std::fs::read(library).map_err(|e| format!("cannot read `{}`: {e}", library.display()))?;
     let xml = xml::model_description(&ex, version);
     let json = serde_json::to_string_pretty(&ex.desc).map_err(|e| e.to_string())?;
@@ -114,9 +116,13 @@ mod tests {
     use eom_symbolic::tape::Tape;
 
     fn instance(model: &str, state: &str, kind: Kind) -> Instance {
+        instance_with(model, state, kind, Integrator::Dopri5)
+    }
+
+    fn instance_with(model: &str, state: &str, kind: Kind, integrator: Integrator) -> Instance {
         let it = Interpreter::from_text(model).unwrap_or_else(|e| panic!("{e:?}"));
         let point = parse_state(&it.eq, state).unwrap_or_else(|e| panic!("{e}"));
-        let ex = exported(&it.eq, &point, 1e-11).unwrap_or_else(|e| panic!("{e}"));
+        let ex = exported(&it.eq, &point, 1e-11, integrator).unwrap_or_else(|e| panic!("{e}"));
         let tape = Tape::from_text(&ex.tape_text, ex.desc.symbols).unwrap_or_else(|e| panic!("{e}"));
         Instance::with_model("test", kind, TapeModel::new(ex.desc, tape).unwrap_or_else(|e| panic!("{e}")))
     }
@@ -127,25 +133,29 @@ mod tests {
 
     #[test]
     fn co_simulation_steps_follow_the_harmonic_oscillator() {
-        // m x'' + k x = 0 from x0 = 0.1, v0 = 0: x = x0 cos(ωt), ω = √(k/m)
-        let mut i = instance(
-            "model Osc { parameters { m, k } coordinates { x } kinetic = 1/2*m*der(x)^2; potential = 1/2*k*x^2; }",
-            r#"{ "parameters": {"m": 2.0, "k": 8.0}, "coordinates": {"x": 0.1}, "velocities": {"x": 0.0} }"#,
-            Kind::CoSimulation,
-        );
-        i.setup("setup", None, 0.0).unwrap_or_else(|e| panic!("{e:?}"));
-        i.enter_initialization("enter").unwrap_or_else(|e| panic!("{e:?}"));
-        i.exit_initialization("exit").unwrap_or_else(|e| panic!("{e:?}"));
-        for n in 0..150 {
-            i.do_step("step", n as f64 * 0.01, 0.01).unwrap_or_else(|e| panic!("{e:?}"));
+        // m x'' + k x = 0 from x0 = 0.1, v0 = 0: x = x0 cos(ωt), ω = √(k/m),
+        // with either integrator
+        for (integrator, eps) in [(Integrator::Dopri5, 1e-9), (Integrator::Implicit, 1e-8)] {
+            let mut i = instance_with(
+                "model Osc { parameters { m, k } coordinates { x } kinetic = 1/2*m*der(x)^2; potential = 1/2*k*x^2; }",
+                r#"{ "parameters": {"m": 2.0, "k": 8.0}, "coordinates": {"x": 0.1}, "velocities": {"x": 0.0} }"#,
+                Kind::CoSimulation,
+                integrator,
+            );
+            i.setup("setup", None, 0.0).unwrap_or_else(|e| panic!("{e:?}"));
+            i.enter_initialization("enter").unwrap_or_else(|e| panic!("{e:?}"));
+            i.exit_initialization("exit").unwrap_or_else(|e| panic!("{e:?}"));
+            for n in 0..150 {
+                i.do_step("step", n as f64 * 0.01, 0.01).unwrap_or_else(|e| panic!("{e:?}"));
+            }
+            let mut out = [0.0; 3];
+            i.get_real("get", &[vr(&i, "x"), vr(&i, "der(x)"), vr(&i, "kinetic_energy")], &mut out)
+                .unwrap_or_else(|e| panic!("{e:?}"));
+            let (w, t) = (2.0f64, 1.5);
+            approx::assert_abs_diff_eq!(out[0], 0.1 * (w * t).cos(), epsilon = eps);
+            approx::assert_abs_diff_eq!(out[1], -0.1 * w * (w * t).sin(), epsilon = eps);
+            approx::assert_abs_diff_eq!(out[2], 0.5 * 2.0 * out[1] * out[1], epsilon = 1e-12);
         }
-        let mut out = [0.0; 3];
-        i.get_real("get", &[vr(&i, "x"), vr(&i, "der(x)"), vr(&i, "kinetic_energy")], &mut out)
-            .unwrap_or_else(|e| panic!("{e:?}"));
-        let (w, t) = (2.0f64, 1.5);
-        approx::assert_abs_diff_eq!(out[0], 0.1 * (w * t).cos(), epsilon = 1e-9);
-        approx::assert_abs_diff_eq!(out[1], -0.1 * w * (w * t).sin(), epsilon = 1e-9);
-        approx::assert_abs_diff_eq!(out[2], 0.5 * 2.0 * out[1] * out[1], epsilon = 1e-12);
     }
 
     #[test]

@@ -24,7 +24,7 @@
 //!   tolerance (tunable parameter).
 
 use crate::state::{Point, velocity_table};
-use eom_fmu::description::{Description, FORMAT, Role, Variable};
+use eom_fmu::description::{Description, FORMAT, Integrator, Role, Variable};
 use eom_symbolic::equations::Equations;
 use eom_symbolic::expr::{Node, SymId};
 use sha2::Digest;
@@ -66,7 +66,7 @@ pub fn fmi_name(name: &str) -> String {
 }
 
 /// The variables, tape and structure of `eq` with start values from `point`.
-pub fn exported(eq: &Equations, point: &Point, tolerance: f64) -> Result<Exported, String> {
+pub fn exported(eq: &Equations, point: &Point, tolerance: f64, integrator: Integrator) -> Result<Exported, String> {
     let m = &eq.model;
     let pool = eq.pool();
     let (nq, nv) = (eq.nq(), eq.nv());
@@ -223,6 +223,7 @@ pub fn exported(eq: &Equations, point: &Point, tolerance: f64) -> Result<Exporte
             .collect(),
         variables: vars,
         tolerance,
+        integrator,
     };
     let mut h = sha2::Sha256::new();
     h.update(tape_text.as_bytes());
