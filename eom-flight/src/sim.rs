@@ -395,7 +395,7 @@ impl Flight {
         let mut out = Vec::new();
         let to_value = |v: serde_json::Result<serde_json::Value>| v.unwrap_or(serde_json::Value::Null);
         let params = to_value(serde_json::to_value(&p));
-        flatten_named(&params, &mut out, |n| n.to_string());
+        flatten_named(&params, &mut out);
         let rates = to_value(serde_json::to_value(&r));
         if let (serde_json::Value::Object(rm), serde_json::Value::Object(pm)) = (&rates, &params) {
             for (name, v) in rm {
@@ -421,7 +421,7 @@ impl Flight {
                 }
             }
         }
-        flatten_named(&to_value(serde_json::to_value(&u)), &mut out, |n| n.to_string());
+        flatten_named(&to_value(serde_json::to_value(&u)), &mut out);
         for (i, name) in Launcher::COORDINATES.iter().enumerate() {
             out.push((name.to_string(), qv[i]));
         }
@@ -526,12 +526,12 @@ fn flatten(v: &serde_json::Value, at: &mut Vec<usize>, out: &mut Vec<(Vec<usize>
 }
 
 /// The elements of a struct serialized as a JSON object of (nested) arrays.
-fn flatten_named(v: &serde_json::Value, out: &mut Vec<(String, f64)>, name: impl Fn(&str) -> String) {
+fn flatten_named(v: &serde_json::Value, out: &mut Vec<(String, f64)>) {
     if let serde_json::Value::Object(m) = v {
         for (k, e) in m {
             let mut flat = Vec::new();
             flatten(e, &mut Vec::new(), &mut flat);
-            out.extend(flat.into_iter().map(|(idx, val)| (element(&name(k), &idx), val)));
+            out.extend(flat.into_iter().map(|(idx, val)| (element(k, &idx), val)));
         }
     }
 }

@@ -311,28 +311,19 @@ impl Instance {
             );
             idx.push(i);
         }
-        let dx = if need_eval { Some(self.derivatives(func)?) } else { None };
-        let energies = if need_eval {
-            let mut s = self.current();
-            self.model.load_state(&mut s, self.t, &self.x);
-            Some(self.model.with_values(&s, |v| [v.kinetic, v.potential, v.dissipation, v.margin]))
-        } else {
-            None
-        };
+        let now = self.current();
+        let (dx, scalars) = if need_eval { self.evaluate(func, now.clone())? } else { (Vec::new(), [0.0; 4]) };
         for (o, i) in out.iter_mut().zip(idx) {
             let var = &self.model.desc.variables[i];
             *o = match var.role {
                 Role::Time => self.t,
-                Role::Parameter(s) | Role::Input(s) => match self.model.group_of(s) {
-                    Some(_) => self.current()[s as usize],
-                    None => self.syms[s as usize],
-                },
+                Role::Parameter(s) | Role::Input(s) => now[s as usize],
                 Role::State(k) => self.x[k],
-                Role::Derivative(k) => dx.as_ref().expect("evaluated")[k],
-                Role::Kinetic => energies.expect("evaluated")[0],
-                Role::Potential => energies.expect("evaluated")[1],
-                Role::Dissipation => energies.expect("evaluated")[2],
-                Role::Margin => energies.expect("evaluated")[3],
+                Role::Derivative(k) => dx[k],
+                Role::Kinetic => scalars[0],
+                Role::Potential => scalars[1],
+                Role::Dissipation => scalars[2],
+                Role::Margin => scalars[3],
                 Role::Tolerance => self.tolerance,
             };
         }
@@ -380,14 +371,21 @@ impl Instance {
 
     /// The state derivatives at the current time, state and inputs.
     pub fn derivatives(&self, func: &str) -> Outcome<Vec<f64>> {
+        self.evaluate(func, self.current()).map(|(dx, _)| dx)
+    }
+
+    /// The derivatives and the energies, dissipation function and
+    /// singularity measure, from one evaluation at parameters and inputs
+    /// `syms` and the current time and state.
+    fn evaluate(&self, func: &str, mut syms: Vec<f64>) -> Outcome<(Vec<f64>, [f64; 4])> {
         self.expect(func, &[Mode::Initialization, Mode::Event, Mode::Continuous, Mode::Step, Mode::Terminated])?;
-        let mut s = self.current();
-        self.model.load_state(&mut s, self.t, &self.x);
+        self.model.load_state(&mut syms, self.t, &self.x);
         let mut dx = vec![0.0; self.x.len()];
-        self.model
-            .derivatives(&s, &mut dx)
+        let scalars = self
+            .model
+            .evaluate(&syms, &mut dx)
             .map_err(|e| Fault(format!("{func}: {e} at t = {} s, {}", self.t, self.state_text())))?;
-        Ok(dx)
+        Ok((dx, scalars))
     }
 
     fn state_text(&self) -> String {

@@ -143,6 +143,13 @@ impl TapeModel {
     /// singularity (gimbal lock), a mass matrix that is not positive
     /// definite, or a non-finite result.
     pub fn derivatives(&self, syms: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
+        self.evaluate(syms, dx).map(|_| ())
+    }
+
+    /// [`TapeModel::derivatives`], and from the same evaluation the kinetic
+    /// and potential energy, the dissipation function and the singularity
+    /// measure, in that order.
+    pub fn evaluate(&self, syms: &[f64], dx: &mut [f64]) -> Result<[f64; 4], EvalError> {
         let (nq, nv) = (self.nq(), self.nv());
         self.with_values(syms, |v| {
             if v.margin.is_nan() || v.margin.abs() < SINGULARITY_MARGIN {
@@ -154,7 +161,7 @@ impl TapeModel {
             if let Some(i) = dx.iter().position(|d| !d.is_finite()) {
                 return Err(EvalError::NonFinite { what: format!("der(x)[{i}]") });
             }
-            Ok(())
+            Ok([v.kinetic, v.potential, v.dissipation, v.margin])
         })
     }
 }

@@ -45,11 +45,7 @@ pub fn run(
     if out.extension().and_then(|e| e.to_str()) != Some("fmu") {
         return Err(Fail(2, format!("--out `{}` must name a file ending in .fmu", out.display())));
     }
-    if let Ok(meta) = std::fs::metadata(out)
-        && !meta.is_file()
-    {
-        return Err(Fail(2, format!("--out `{}` exists and is not a regular file", out.display())));
-    }
+    super::regular_out(out)?;
     if !(super::simulate::TOL_MIN..=super::simulate::TOL_MAX).contains(&tolerance) {
         return Err(Fail(
             2,

@@ -31,6 +31,17 @@ pub fn load(model: &Path) -> Result<Interpreter, Fail> {
     Interpreter::from_text(&src).map_err(|e| Fail(2, e.with_file(&model.display().to_string())))
 }
 
+/// Refuses an `--out` that exists and is not a regular file (a device, a
+/// FIFO, a directory): exit 2.
+pub fn regular_out(path: &Path) -> Result<(), Fail> {
+    match std::fs::metadata(path) {
+        Ok(meta) if !meta.is_file() => {
+            Err(Fail(2, format!("--out `{}` exists and is not a regular file", path.display())))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Reads a text file (exit 2 naming it).
 pub fn read(path: &Path) -> Result<String, Fail> {
     std::fs::read_to_string(path).map_err(|e| Fail(2, format!("cannot read `{}`: {e}", path.display())))

@@ -59,11 +59,7 @@ pub fn run(
         ));
     }
     if let Some(path) = &out {
-        if let Ok(meta) = std::fs::metadata(path)
-            && !meta.is_file()
-        {
-            return Err(Fail(2, format!("--out `{}` exists and is not a regular file", path.display())));
-        }
+        super::regular_out(path)?;
         if path.as_os_str().to_string_lossy().ends_with('/') {
             return Err(Fail(2, format!("--out `{}` names a directory; give a file name", path.display())));
         }

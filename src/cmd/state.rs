@@ -4,6 +4,7 @@
 use super::{Fail, scenario};
 use eom::interp::Interpreter;
 use eom::state::{Point, to_json};
+use eom::symbolic::expr::SymKind;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -15,11 +16,7 @@ pub fn run(scenario_path: Option<&Path>, case: &str, at: f64, model: Option<&Pat
         None => Interpreter::from_text(eom::flight::launcher::MODEL_TEXT)
             .map_err(|e| Fail(1, e.with_file("models/launcher.eom (built in)")))?,
     };
-    if let Ok(meta) = std::fs::metadata(out)
-        && !meta.is_file()
-    {
-        return Err(Fail(2, format!("--out `{}` exists and is not a regular file", out.display())));
-    }
+    super::regular_out(out)?;
     use eom::flight::error::FlyError;
     let (flight, x) = eom::flight::run::state_at(&sc, case, at).map_err(|e| match e {
         FlyError::Simulation { .. } | FlyError::Guard { .. } | FlyError::Io { .. } => Fail(1, e.to_string()),
@@ -36,7 +33,7 @@ pub fn run(scenario_path: Option<&Path>, case: &str, at: f64, model: Option<&Pat
         }
         match values.get(&s.name) {
             Some(v) => point.values[i] = *v,
-            None if is_declared(eq, i) => missing.push(s.name.clone()),
+            None if is_declared(s.kind) => missing.push(s.name.clone()),
             None => {}
         }
     }
@@ -57,12 +54,6 @@ pub fn run(scenario_path: Option<&Path>, case: &str, at: f64, model: Option<&Pat
 
 /// True for a symbol a state file gives (parameter, rate, input, coordinate
 /// or velocity), false for internal symbols.
-fn is_declared(eq: &eom::symbolic::equations::Equations, i: usize) -> bool {
-    let m = &eq.model;
-    let s = eom::symbolic::expr::SymId(i as u32);
-    m.params.elements.iter().any(|e| e.sym == s)
-        || m.param_rates.iter().flatten().any(|r| *r == s)
-        || m.inputs.elements.iter().any(|e| e.sym == s)
-        || m.coords.elements.iter().any(|e| e.sym == s)
-        || m.velocities.iter().any(|v| v.sym == s)
+fn is_declared(kind: SymKind) -> bool {
+    matches!(kind, SymKind::Param(_) | SymKind::ParamRate(..) | SymKind::Input(_) | SymKind::Coord(_) | SymKind::Vel(_))
 }
