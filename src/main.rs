@@ -159,6 +159,7 @@ enum Command {
     /// Write the launcher model's state file (parameters, rates, inputs,
     /// coordinates, velocities: the JSON of eval, simulate and fmu) at a time
     /// of a case's flight.
+    #[command(allow_negative_numbers = true)]
     State {
         /// Scenario file (TOML); the paper's launcher if absent.
         #[arg(long)]
