@@ -24,7 +24,7 @@ pub struct Decl {
     pub varying: Option<u8>,
 }
 
-/// Binary operators.
+/// The operators of a [`Expr::Chain`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BinOp {
     /// `+`
@@ -35,8 +35,6 @@ pub enum BinOp {
     Mul,
     /// `/`
     Div,
-    /// `^`
-    Pow,
 }
 
 /// An expression as written.
@@ -54,17 +52,23 @@ pub enum Expr {
     Field(Box<Expr>, Name),
     /// `-e`.
     Neg(Box<Expr>, Loc),
-    /// `a op b`, with the position of the operator.
-    Binary(BinOp, Box<Expr>, Box<Expr>, Loc),
+    /// `a op b op c ...` of one precedence level (`+ -`, or `* /`), applied
+    /// left to right: the first operand, then each operator with its
+    /// position and its right operand. A flat list rather than nested
+    /// pairs, so that a sum of many terms is no deeper than one term.
+    Chain(Box<Expr>, Vec<(BinOp, Loc, Expr)>),
+    /// `a ^ b`, with the position of the operator.
+    Pow(Box<Expr>, Box<Expr>, Loc),
 }
 
 impl Expr {
     /// The position of the expression (its first or central token).
     pub fn loc(&self) -> &Loc {
         match self {
-            Expr::Num(_, l) | Expr::Neg(_, l) | Expr::Binary(_, _, _, l) => l,
+            Expr::Num(_, l) | Expr::Neg(_, l) | Expr::Pow(_, _, l) => l,
+            Expr::Chain(_, ops) if !ops.is_empty() => &ops[0].1,
             Expr::Var(n, _) | Expr::Call(n, _) | Expr::Sum(n, _, _) => &n.loc,
-            Expr::Field(e, _) => e.loc(),
+            Expr::Field(e, _) | Expr::Chain(e, _) => e.loc(),
         }
     }
 }
@@ -155,6 +159,10 @@ pub struct Model {
     /// Small quantities for truncated equations: `small(order) { names }`,
     /// with the keyword's position.
     pub small: Option<(Loc, usize, Vec<Name>)>,
+    /// Raised bounds on the work of a derivation: `limits { nodes: N,
+    /// depth: N, terms: N }`, with the keyword's position; each entry with
+    /// the position of its value.
+    pub limits: Option<(Loc, Vec<(Name, u64, Loc)>)>,
     /// Position of the closing brace (for "missing" errors).
     pub end: Option<Loc>,
 }

@@ -148,6 +148,19 @@ pub fn derive(model: Model) -> Result<Equations, Errors> {
     }
 }
 
+/// The errors of a derivation, or only the pool's fault if it stopped
+/// growing (the other errors then come from its placeholders): at the
+/// model's name, since the derivation as a whole outgrew the limit.
+pub(crate) fn with_fault(pool: &Pool, model: &Model, errors: Errors) -> Errors {
+    match pool.fault() {
+        Some(f) => Errors::from(crate::error::Error::new(
+            &model.name_loc,
+            format!("deriving the equations of motion of `{}`: {}", model.name, f.message()),
+        )),
+        None => errors,
+    }
+}
+
 /// The momenta `P_r = ∂T/∂w_r` and the mass matrix `M_rs = ∂P_r/∂w_s`
 /// (row-major), with one derivative memo per velocity in `memos`; a row of
 /// structural zeros (a velocity absent from `T`) is an error at the

@@ -70,9 +70,19 @@ impl std::error::Error for Error {}
 pub struct Errors(pub Vec<Error>);
 
 impl Errors {
-    /// Records an error.
+    /// Records an error (not again when it repeats the last one: the same
+    /// message at the same place).
     pub fn push(&mut self, loc: &Loc, msg: impl Into<String>) {
-        self.0.push(Error::new(loc, msg));
+        let e = Error::new(loc, msg);
+        let same_place = |a: &Loc, b: &Loc| match (a, b) {
+            (Loc::Text { line, col }, Loc::Text { line: l2, col: c2 }) => line == l2 && col == c2,
+            (Loc::None, Loc::None) => true,
+            _ => false,
+        };
+        if self.0.last().is_some_and(|l| l.msg == e.msg && same_place(&l.loc, &e.loc)) {
+            return;
+        }
+        self.0.push(e);
     }
 
     /// True if nothing was recorded.

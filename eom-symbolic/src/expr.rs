@@ -20,6 +20,7 @@
 
 use crate::num::Num;
 use rustc_hash::FxHashMap;
+use std::hash::BuildHasher;
 
 /// Names one expression in a [`Pool`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -172,14 +173,92 @@ pub enum Node {
     Atan2(ExprId, ExprId),
 }
 
+/// Bounds on a pool's growth: every algorithm of the engine works on the
+/// pool, so these bound the memory and (through the depth) the recursion of
+/// any derivation, whatever the input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// Most the pool stores, counted in node entries: a node with `k`
+    /// operands (terms of a sum, factors of a product) counts `k + 1`, so
+    /// the limit bounds memory (about 0.15 kB an entry).
+    pub nodes: usize,
+    /// Deepest expression (a symbol or a number has depth 1, `sin(x)` 2).
+    pub depth: u32,
+    /// Most terms the elaboration of a model expands: declared elements,
+    /// summands of `sum`, forces (see [`crate::model::elaborate`]; the
+    /// pool itself does not use it).
+    pub terms: u64,
+}
+
+impl Limits {
+    /// Default node limit: 16 million entries, about 2.5 GB. The 4×6×2
+    /// launcher stores about 0.9 million, the 64-link chain 9.5 million.
+    pub const NODES: usize = 16_000_000;
+    /// Default depth limit. The bundled models reach a depth of a few dozen;
+    /// the engine's recursive algorithms (derivatives, expansion, printing)
+    /// stay within a thread's stack of 8 MiB at this depth.
+    pub const DEPTH: u32 = 1_000;
+    /// Default terms limit: one million (the 4×6×2 launcher expands a few
+    /// thousand).
+    pub const TERMS: u64 = 1_000_000;
+}
+
+impl Default for Limits {
+    fn default() -> Limits {
+        Limits { nodes: Limits::NODES, depth: Limits::DEPTH, terms: Limits::TERMS }
+    }
+}
+
+/// Why a pool stopped growing. Once faulted, a pool stores nothing new:
+/// every constructor returns a placeholder, so the computation in progress
+/// finishes quickly, and its caller must report the fault and discard the
+/// results.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fault {
+    /// More than `limit` nodes were needed.
+    Nodes(usize),
+    /// An expression deeper than `limit` was built.
+    Depth(u32),
+    /// `0^(-k)`: a division by an expression that is identically zero.
+    DivisionByZero,
+    /// A constant overflowed to infinity or became NaN.
+    NonFinite,
+}
+
+impl Fault {
+    /// What went wrong and, for a limit, how to raise it.
+    pub fn message(self) -> String {
+        match self {
+            Fault::Nodes(n) => format!(
+                "the expressions grow past the limit of {n} stored node entries (a node counts one more \
+                 than its operands; raise the limit with the model item `limits {{ nodes: N }}`, at about \
+                 0.15 kB an entry)"
+            ),
+            Fault::Depth(n) => format!(
+                "an expression nests deeper than the limit of {n} levels \
+                 (raise it with the model item `limits {{ depth: N }}`; a deeper expression may overflow the stack)"
+            ),
+            Fault::DivisionByZero => "division by zero: the divisor is identically zero".to_string(),
+            Fault::NonFinite => "a constant overflows the range of f64 (about ±1.8e308) or is not a number".to_string(),
+        }
+    }
+}
+
 /// The arena of expressions.
 #[derive(Clone, Debug, Default)]
 pub struct Pool {
     nodes: Vec<Node>,
     masks: Vec<u64>,
-    index: FxHashMap<Node, ExprId>,
+    depths: Vec<u32>,
+    /// Node entries stored (see [`Limits::nodes`]).
+    entries: usize,
+    /// The ids of the nodes, by the hash of their node (stored once, in
+    /// `nodes`).
+    index: hashbrown::HashTable<ExprId>,
     syms: Vec<Symbol>,
     sym_index: FxHashMap<String, SymId>,
+    limits: Limits,
+    fault: Option<Fault>,
 }
 
 fn sym_bit(s: SymId) -> u64 {
@@ -192,9 +271,43 @@ impl Pool {
         Pool::default()
     }
 
+    /// Sets the bounds on the pool's growth (see [`Limits`]).
+    pub fn set_limits(&mut self, limits: Limits) {
+        self.limits = limits;
+    }
+
+    /// The bounds on the pool's growth.
+    pub fn limits(&self) -> Limits {
+        self.limits
+    }
+
+    /// The first fault, if the pool stopped growing (see [`Fault`]).
+    pub fn fault(&self) -> Option<Fault> {
+        self.fault
+    }
+
+    /// The depth of an expression: 1 for a symbol or number, one more than
+    /// its deepest operand otherwise.
+    pub fn depth(&self, e: ExprId) -> u32 {
+        self.depths[e.0 as usize]
+    }
+
+    /// Records a fault (the first one stays) and returns the placeholder
+    /// every constructor returns from then on.
+    fn faulted(&mut self, f: Fault) -> ExprId {
+        self.fault.get_or_insert(f);
+        ExprId(0)
+    }
+
     /// The node behind an id.
     pub fn node(&self, e: ExprId) -> &Node {
         &self.nodes[e.0 as usize]
+    }
+
+    /// Node entries stored: each node counts one more than its operands
+    /// (what [`Limits::nodes`] bounds).
+    pub fn entries(&self) -> usize {
+        self.entries
     }
 
     /// Number of distinct nodes stored.
@@ -234,9 +347,51 @@ impl Pool {
     }
 
     fn intern(&mut self, n: Node) -> ExprId {
-        if let Some(&id) = self.index.get(&n) {
+        let hash = rustc_hash::FxBuildHasher.hash_one(&n);
+        if let Some(&id) = self.index.find(hash, |&id| self.nodes[id.0 as usize] == n) {
             return id;
         }
+        if self.fault.is_some() && !self.nodes.is_empty() {
+            return ExprId(0);
+        }
+        let finite = |c: &Num| !matches!(c, Num::Float(x) if !x.is_finite());
+        let depth = 1 + match &n {
+            Node::Num(c) => {
+                if !finite(c) {
+                    return self.faulted(Fault::NonFinite);
+                }
+                0
+            }
+            Node::Sym(_) => 0,
+            Node::Add(c, ts) => {
+                if !finite(c) || !ts.iter().all(|(c, _)| finite(c)) {
+                    return self.faulted(Fault::NonFinite);
+                }
+                ts.iter().map(|(_, t)| self.depth(*t)).max().unwrap_or(0)
+            }
+            Node::Mul(c, fs) => {
+                if !finite(c) || !fs.iter().all(|(_, k)| finite(k)) {
+                    return self.faulted(Fault::NonFinite);
+                }
+                fs.iter().map(|(b, _)| self.depth(*b)).max().unwrap_or(0)
+            }
+            Node::Pow(a, b) | Node::Atan2(a, b) => self.depth(*a).max(self.depth(*b)),
+            Node::Fn(_, a) => self.depth(*a),
+        };
+        let entries = 1 + match &n {
+            Node::Add(_, ts) => ts.len(),
+            Node::Mul(_, fs) => fs.len(),
+            _ => 0,
+        };
+        if !self.nodes.is_empty() {
+            if depth > self.limits.depth {
+                return self.faulted(Fault::Depth(self.limits.depth));
+            }
+            if self.entries + entries > self.limits.nodes {
+                return self.faulted(Fault::Nodes(self.limits.nodes));
+            }
+        }
+        self.entries += entries;
         let mask = match &n {
             Node::Num(_) => 0,
             Node::Sym(s) => sym_bit(*s),
@@ -246,9 +401,11 @@ impl Pool {
             Node::Fn(_, a) => self.mask(*a),
         };
         let id = ExprId(self.nodes.len() as u32);
-        self.nodes.push(n.clone());
+        self.nodes.push(n);
         self.masks.push(mask);
-        self.index.insert(n, id);
+        self.depths.push(depth);
+        let nodes = &self.nodes;
+        self.index.insert_unique(hash, id, |&id| rustc_hash::FxBuildHasher.hash_one(&nodes[id.0 as usize]));
         id
     }
 
@@ -481,12 +638,13 @@ impl Pool {
             if k.is_zero() {
                 continue;
             }
-            match self.node(e).clone() {
-                Node::Num(v) => match v.pow_exact(k) {
+            match self.node(e) {
+                &Node::Num(v) => match v.pow_exact(k) {
                     Some(r) => coeff = coeff.mul(r),
                     None if matches!(v, Num::Float(_)) || matches!(k, Num::Float(_)) => {
                         coeff = coeff.mul(Num::float(v.to_f64().powf(k.to_f64())))
                     }
+                    None if v.is_zero() => return self.faulted(Fault::DivisionByZero),
                     None => {
                         let ke = self.num(k);
                         let p = self.intern(Node::Pow(e, ke));

@@ -89,12 +89,12 @@ pub fn derive(mut model: Model) -> Result<Equations, Errors> {
         }
     }
     if !errors.is_empty() {
-        return Err(errors);
+        return Err(crate::equations::with_fault(pool, &model, errors));
     }
 
     // Left inverse A, block by block, with singularity measures and norm groups.
     let kin = Kinematics::invert(pool, &model, &b, nq, nv, &mut errors);
-    let Some(kin) = kin else { return Err(errors) };
+    let Some(kin) = kin else { return Err(crate::equations::with_fault(pool, &model, errors)) };
 
     // Momenta and mass matrix.
     let (momenta, mass) = momenta_and_mass(pool, &model, t, &mut vel_memos, &mut errors);
@@ -147,6 +147,7 @@ pub fn derive(mut model: Model) -> Result<Equations, Errors> {
         // Reduced modulo the unit-norm constraints, which the integrators keep.
         forces.push(expand(pool, f, &mut constrained));
     }
+    let errors = crate::equations::with_fault(pool, &model, errors);
     model.pool = pool_owned;
     errors.finish(Equations {
         model,

@@ -71,6 +71,7 @@ pub fn derive(mut model: Model) -> Result<Equations, Errors> {
     let rates = model.kinematics.clone();
     let (zero, one) = (pool.zero(), pool.one());
     let inverse_kinematics = (0..nv * nv).map(|k| if k / nv == k % nv { one } else { zero }).collect();
+    let errors = crate::equations::with_fault(pool, &model, errors);
     model.pool = pool_owned;
     errors.finish(Equations {
         model,

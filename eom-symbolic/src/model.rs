@@ -13,7 +13,8 @@
 use crate::ast::{self, BinOp, Expr};
 use crate::diff::{DiffMemo, derivative};
 use crate::error::{Errors, Loc};
-use crate::expr::{ExprId, Func, Pool, SymId, SymKind};
+use crate::expr::{ExprId, Func, Limits, Pool, SymId, SymKind};
+use crate::num::Num;
 use rustc_hash::FxHashMap;
 
 /// An indexed (or scalar) family of declared names.
@@ -220,6 +221,7 @@ const FUNCTIONS: [&str; 24] = [
 /// Elaborates a parsed model. All errors found are returned together.
 pub fn elaborate(m: &ast::Model) -> Result<Model, Errors> {
     let mut e = Elab::new(m);
+    e.set_limits();
     e.declare();
     let model = e.finish();
     let Elab { errors, .. } = e;
@@ -249,7 +251,20 @@ struct Elab<'a> {
     let_active: Vec<usize>,
     der_memo: DiffMemo,
     der_mask: u64,
+    /// Bounds on the work (the model's `limits`, else the defaults).
+    limits: Limits,
+    /// Terms expanded so far: declared elements, summands, forces.
+    terms: u64,
+    /// Current nesting of [`Elab::value`], counting through lets.
+    level: usize,
+    /// The pool's fault (or the terms limit) was reported: stop quietly.
+    stopped: bool,
 }
+
+/// Deepest nesting of the elaboration of one expression, counting through
+/// the lets it uses (a let used inside a let nests one level deeper):
+/// bounds the recursion, whatever the chains of lets.
+pub const MAX_ELABORATION_DEPTH: usize = 1_000;
 
 impl<'a> Elab<'a> {
     fn new(ast: &'a ast::Model) -> Elab<'a> {
@@ -276,7 +291,55 @@ impl<'a> Elab<'a> {
             let_active: Vec::new(),
             der_memo: DiffMemo::default(),
             der_mask: 0,
+            limits: Limits::default(),
+            terms: 0,
+            level: 0,
+            stopped: false,
         }
+    }
+
+    /// Reads the model's `limits { ... }` block into the pool's and the
+    /// elaboration's bounds.
+    fn set_limits(&mut self) {
+        let mut limits = Limits::default();
+        if let Some((_, entries)) = &self.ast.limits {
+            for (name, v, at) in entries {
+                match name.text.as_str() {
+                    "nodes" => limits.nodes = usize::try_from(*v).unwrap_or(usize::MAX),
+                    "depth" => match u32::try_from(*v) {
+                        Ok(d) => limits.depth = d,
+                        Err(_) => {
+                            self.err(at, format!("the depth limit must be at most {}, found {v}", u32::MAX));
+                        }
+                    },
+                    // The parser admits only `nodes`, `depth` and `terms`.
+                    _ => limits.terms = *v,
+                }
+            }
+        }
+        self.limits = limits;
+        self.pool.set_limits(limits);
+    }
+
+    /// Counts `n` more expanded terms (declared elements, summands, forces);
+    /// past the limit, an error at `loc` and a stop.
+    fn count_terms(&mut self, n: u64, loc: &Loc, what: &str) -> R<()> {
+        self.terms = self.terms.saturating_add(n);
+        if self.terms <= self.limits.terms {
+            return Ok(());
+        }
+        if self.stopped {
+            return Err(Bail);
+        }
+        self.stopped = true;
+        Err(self.err(
+            loc,
+            format!(
+                "{what} expands the model past the limit of {} terms (declared elements, summands and \
+                 forces; raise it with the model item `limits {{ terms: N }}`)",
+                self.limits.terms
+            ),
+        ))
     }
 
     fn err(&mut self, loc: &Loc, msg: impl Into<String>) -> Bail {
@@ -307,11 +370,15 @@ impl<'a> Elab<'a> {
     fn family_dims(&mut self, d: &ast::Decl) -> Option<(Vec<usize>, Vec<i64>)> {
         let mut dims = Vec::new();
         let mut lows = Vec::new();
+        let mut elements = 1u64;
         for ix in &d.indices {
             match self.indices.get(&ix.text) {
                 Some(&(lo, hi)) => {
-                    dims.push((hi - lo).max(0) as usize);
+                    // Ranges were checked against the terms limit when declared.
+                    let n = (hi - lo).max(0) as usize;
+                    dims.push(n);
                     lows.push(lo);
+                    elements = elements.saturating_mul(n as u64);
                 }
                 None => {
                     self.err(
@@ -322,6 +389,7 @@ impl<'a> Elab<'a> {
                 }
             }
         }
+        self.count_terms(elements, &d.name.loc, &format!("the family `{}`", d.name.text)).ok()?;
         Some((dims, lows))
     }
 
@@ -371,6 +439,18 @@ impl<'a> Elab<'a> {
     fn declare(&mut self) {
         let ast = self.ast;
         for ix in &ast.indices {
+            let size = ix.hi as i128 - ix.lo as i128;
+            if size > self.limits.terms as i128 {
+                self.err(
+                    &ix.name.loc,
+                    format!(
+                        "index `{}` has {size} values, more than the limit of {} terms \
+                         (raise it with the model item `limits {{ terms: N }}`)",
+                        ix.name.text, self.limits.terms
+                    ),
+                );
+                continue;
+            }
             if self.claim(&ix.name, Kind::Index) {
                 self.indices.insert(ix.name.text.clone(), (ix.lo, ix.hi));
             }
@@ -632,6 +712,9 @@ impl<'a> Elab<'a> {
                 })
                 .collect();
         }
+        if self.count_terms(combos.len() as u64, &f.target.loc, "this force").is_err() {
+            return;
+        }
         for combo in combos {
             let mut flat = 0usize;
             for (d, (_, v)) in combo.iter().enumerate() {
@@ -677,10 +760,12 @@ impl<'a> Elab<'a> {
     }
 
     fn index_value(&mut self, e: &Expr) -> R<i64> {
+        let overflow = |el: &mut Self, loc: &Loc| el.err(loc, "index arithmetic overflows 64-bit integers");
         match e {
-            Expr::Num(n, loc) => {
-                n.as_int().map(|v| v as i64).ok_or_else(|| self.err(loc, "an index must be an integer"))
-            }
+            Expr::Num(n, loc) => match n.as_int() {
+                Some(v) => i64::try_from(v).map_err(|_| self.err(loc, format!("index {v} is out of range"))),
+                None => Err(self.err(loc, "an index must be an integer")),
+            },
             Expr::Var(n, sub) if sub.is_empty() => {
                 if let Some((_, v)) = self.env.iter().rev().find(|(k, _)| *k == n.text) {
                     return Ok(*v);
@@ -694,16 +779,23 @@ impl<'a> Elab<'a> {
                     Err(self.err(&n.loc, format!("undeclared index `{}`", n.text)))
                 }
             }
-            Expr::Binary(op @ (BinOp::Add | BinOp::Sub | BinOp::Mul), a, b, _) => {
-                let a = self.index_value(a)?;
-                let b = self.index_value(b)?;
-                Ok(match op {
-                    BinOp::Add => a + b,
-                    BinOp::Sub => a - b,
-                    _ => a * b,
-                })
+            Expr::Chain(first, rest) => {
+                let mut acc = self.index_value(first)?;
+                for (op, loc, b) in rest {
+                    let b = self.index_value(b)?;
+                    acc = match op {
+                        BinOp::Add => acc.checked_add(b),
+                        BinOp::Sub => acc.checked_sub(b),
+                        BinOp::Mul => acc.checked_mul(b),
+                        BinOp::Div => {
+                            return Err(self.err(loc, "an index expression uses `+`, `-` and `*` only"));
+                        }
+                    }
+                    .ok_or_else(|| overflow(self, loc))?;
+                }
+                Ok(acc)
             }
-            Expr::Neg(a, _) => Ok(-self.index_value(a)?),
+            Expr::Neg(a, loc) => self.index_value(a)?.checked_neg().ok_or_else(|| overflow(self, loc)),
             other => Err(self.err(other.loc(), "an index must be an index variable or an integer expression")),
         }
     }
@@ -729,7 +821,45 @@ impl<'a> Elab<'a> {
         Ok(family.start + flat)
     }
 
+    /// The value of an expression, bounded: past [`MAX_ELABORATION_DEPTH`]
+    /// levels (through lets), or once the pool faulted (see
+    /// [`crate::expr::Fault`]), an error at the expression and a stop.
     fn value(&mut self, e: &Expr) -> R<Value> {
+        if self.stopped {
+            return Err(Bail);
+        }
+        if self.level >= MAX_ELABORATION_DEPTH {
+            self.stopped = true;
+            return Err(self.err(
+                e.loc(),
+                format!(
+                    "expression nested deeper than {MAX_ELABORATION_DEPTH} levels, counting through the \
+                     lets it uses (a chain of lets defined in terms of each other is this deep)"
+                ),
+            ));
+        }
+        self.level += 1;
+        let v = self.value_of(e);
+        self.level -= 1;
+        self.check_pool(e.loc())?;
+        v
+    }
+
+    /// An error at `loc` if the pool faulted and it was not reported yet.
+    fn check_pool(&mut self, loc: &Loc) -> R<()> {
+        if self.stopped {
+            return Err(Bail);
+        }
+        match self.pool.fault() {
+            Some(f) => {
+                self.stopped = true;
+                Err(self.err(loc, f.message()))
+            }
+            None => Ok(()),
+        }
+    }
+
+    fn value_of(&mut self, e: &Expr) -> R<Value> {
         match e {
             Expr::Num(n, _) => Ok(Value::Scalar(self.pool.num(*n))),
             Expr::Var(n, sub) => self.var(n, sub),
@@ -754,28 +884,25 @@ impl<'a> Elab<'a> {
                     };
                     ranges.push((v.name.text.clone(), r));
                 }
-                let mut acc: Option<Value> = None;
                 let mut combo: Vec<i64> = ranges.iter().map(|(_, (lo, _))| *lo).collect();
                 if ranges.iter().any(|(_, (lo, hi))| hi <= lo) {
                     return Ok(Value::Scalar(self.pool.zero()));
                 }
+                let mut summands = Vec::new();
                 loop {
+                    self.count_terms(1, e.loc(), "this `sum`")?;
                     let base = self.env.len();
                     for (k, (name, _)) in ranges.iter().enumerate() {
                         self.env.push((name.clone(), combo[k]));
                     }
                     let v = self.value(body);
                     self.env.truncate(base);
-                    let v = v?;
-                    acc = Some(match acc {
-                        None => v,
-                        Some(a) => self.binary(BinOp::Add, a, v, e.loc())?,
-                    });
+                    summands.push(v?);
                     // next combination, last index fastest
                     let mut d = ranges.len();
                     loop {
                         if d == 0 {
-                            return Ok(acc.unwrap_or(Value::Scalar(self.pool.zero())));
+                            return self.sum_values(summands, e.loc());
                         }
                         d -= 1;
                         combo[d] += 1;
@@ -807,17 +934,61 @@ impl<'a> Elab<'a> {
                 let v = self.value(a)?;
                 Ok(self.map(v, |p, x| p.neg(x)))
             }
-            Expr::Binary(op, a, b, loc) => {
+            Expr::Chain(first, rest) => {
+                let mut operands = vec![(BinOp::Add, e.loc(), self.value(first)?)];
+                for (op, loc, b) in rest {
+                    operands.push((*op, loc, self.value(b)?));
+                }
+                self.chain(operands)
+            }
+            Expr::Pow(a, b, loc) => {
                 let va = self.value(a)?;
                 let vb = self.value(b)?;
-                if *op == BinOp::Pow {
-                    let x = self.scalar(va, a)?;
-                    let y = self.scalar(vb, b)?;
-                    return Ok(Value::Scalar(self.pool.pow(x, y)));
+                let x = self.scalar(va, a)?;
+                let y = self.scalar(vb, b)?;
+                if self.pool.is_zero(x) && self.pool.as_num(y).is_some_and(|k| k.is_negative()) {
+                    return Err(self.err(loc, "division by zero: a negative power of zero"));
                 }
-                self.binary(*op, va, vb, loc)
+                Ok(Value::Scalar(self.pool.pow(x, y)))
             }
         }
+    }
+
+    /// `a op b op c ...` left to right (the first operator is ignored): a
+    /// chain of scalars is one sum or one product, built at once (no
+    /// intermediate partial sums); other values fold pairwise.
+    fn chain(&mut self, operands: Vec<(BinOp, &Loc, Value)>) -> R<Value> {
+        let additive = matches!(operands.get(1), Some((BinOp::Add | BinOp::Sub, ..)));
+        if operands.iter().all(|(_, _, v)| matches!(v, Value::Scalar(_))) {
+            let mut ids = Vec::with_capacity(operands.len());
+            for (op, loc, v) in &operands {
+                let Value::Scalar(x) = *v else { continue };
+                if *op == BinOp::Div && self.pool.is_zero(x) {
+                    return Err(self.err(loc, "division by zero"));
+                }
+                let sign = if matches!(op, BinOp::Sub | BinOp::Div) { Num::MINUS_ONE } else { Num::ONE };
+                ids.push((x, sign));
+            }
+            let r = if additive {
+                let terms: Vec<(Num, ExprId)> = ids.into_iter().map(|(x, c)| (c, x)).collect();
+                self.pool.add_terms(Num::ZERO, &terms)
+            } else {
+                self.pool.mul_factors(Num::ONE, ids)
+            };
+            return Ok(Value::Scalar(r));
+        }
+        let mut it = operands.into_iter();
+        let Some((_, _, mut acc)) = it.next() else { return Ok(Value::Scalar(self.pool.zero())) };
+        for (op, loc, v) in it {
+            acc = self.binary(op, acc, v, loc)?;
+        }
+        Ok(acc)
+    }
+
+    /// The sum of `sum(...)`'s summands, all scalars at once or pairwise.
+    fn sum_values(&mut self, summands: Vec<Value>, loc: &Loc) -> R<Value> {
+        let operands = summands.into_iter().map(|v| (BinOp::Add, loc, v)).collect();
+        self.chain(operands)
     }
 
     fn map(&mut self, v: Value, mut f: impl FnMut(&mut Pool, ExprId) -> ExprId) -> Value {
@@ -850,6 +1021,9 @@ impl<'a> Elab<'a> {
                 let t: Vec<ExprId> = (0..3).map(|k| p.mul2(a[3 * i + k], b[3 * k + j])).collect();
                 p.add(&t)
             })),
+            (BinOp::Div, _, Scalar(s)) if p.is_zero(s) => {
+                return Err(self.err(loc, "division by zero"));
+            }
             (BinOp::Div, x, Scalar(s)) => {
                 let r = p.powi(s, -1);
                 return self.binary(BinOp::Mul, x, Scalar(r), loc);
@@ -860,7 +1034,6 @@ impl<'a> Elab<'a> {
                     BinOp::Sub => "subtract",
                     BinOp::Mul => "multiply",
                     BinOp::Div => "divide",
-                    BinOp::Pow => "raise",
                 };
                 let hint = if op == BinOp::Mul && matches!((a, b), (Vector(_), Vector(_))) {
                     " (use `dot(a, b)` or `cross(a, b)`)"
@@ -1194,7 +1367,8 @@ fn find_der(e: &Expr) -> Option<Loc> {
         }
         Expr::Var(_, sub) => sub.iter().find_map(find_der),
         Expr::Sum(_, _, b) | Expr::Neg(b, _) | Expr::Field(b, _) => find_der(b),
-        Expr::Binary(_, a, b, _) => find_der(a).or_else(|| find_der(b)),
+        Expr::Pow(a, b, _) => find_der(a).or_else(|| find_der(b)),
+        Expr::Chain(a, rest) => find_der(a).or_else(|| rest.iter().find_map(|(_, _, b)| find_der(b))),
         Expr::Num(..) => None,
     }
 }

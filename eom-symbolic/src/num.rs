@@ -22,6 +22,15 @@ pub enum Num {
 fn gcd(mut a: i128, mut b: i128) -> i128 {
     a = a.abs();
     b = b.abs();
+    // In 64 bits when both fit: 128-bit division is a slow library call.
+    if let (Ok(mut x), Ok(mut y)) = (u64::try_from(a), u64::try_from(b)) {
+        while y != 0 {
+            let r = x % y;
+            x = y;
+            y = r;
+        }
+        return x as i128;
+    }
     while b != 0 {
         let r = a % b;
         a = b;
@@ -47,8 +56,11 @@ impl Num {
     /// The rational `n/d`, reduced; `d` must not be zero.
     pub fn rat(n: i128, d: i128) -> Num {
         debug_assert!(d != 0);
+        if d == 1 {
+            return Num::Rat(n, 1);
+        }
         let g = gcd(n, d).max(1);
-        let (mut n, mut d) = (n / g, d / g);
+        let (mut n, mut d) = if g == 1 { (n, d) } else { (n / g, d / g) };
         if d < 0 {
             n = -n;
             d = -d;
@@ -123,7 +135,10 @@ impl Num {
 
     /// True for a strictly negative value.
     pub fn is_negative(self) -> bool {
-        self.to_f64() < 0.0
+        match self {
+            Num::Rat(n, _) => n < 0,
+            Num::Float(x) => x < 0.0,
+        }
     }
 
     /// The integer value, if this is an exact integer.
@@ -136,6 +151,11 @@ impl Num {
 
     /// Sum.
     pub fn add(self, o: Num) -> Num {
+        if let (Num::Rat(a, 1), Num::Rat(c, 1)) = (self, o)
+            && let Some(s) = a.checked_add(c)
+        {
+            return Num::Rat(s, 1);
+        }
         if let (Num::Rat(a, b), Num::Rat(c, d)) = (self, o) {
             let r = (|| {
                 let n = a.checked_mul(d)?.checked_add(c.checked_mul(b)?)?;
@@ -150,6 +170,11 @@ impl Num {
 
     /// Product.
     pub fn mul(self, o: Num) -> Num {
+        if let (Num::Rat(a, 1), Num::Rat(c, 1)) = (self, o)
+            && let Some(p) = a.checked_mul(c)
+        {
+            return Num::Rat(p, 1);
+        }
         if let (Num::Rat(a, b), Num::Rat(c, d)) = (self, o) {
             let g1 = gcd(a, d).max(1);
             let g2 = gcd(c, b).max(1);

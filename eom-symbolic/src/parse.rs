@@ -7,6 +7,12 @@
 //! Precedence, loosest first: `+ -`, `* /`, unary `-`, `^` (right
 //! associative, binding tighter than unary minus: `-x^2 = -(x^2)`), then
 //! postfix `.x` components.
+//!
+//! Work is bounded: an expression nests at most [`MAX_NESTING`] levels
+//! (parentheses, calls, unary signs, powers, components), so the recursion
+//! of the parser and of everything that walks the syntax tree stays within
+//! the stack; a chain `a + b - c ...` of any length is one level (a flat
+//! [`Expr::Chain`]); and error recovery always advances.
 
 use crate::ast::*;
 use crate::error::{Errors, Loc};
@@ -18,14 +24,27 @@ use proc_macro2::TokenStream;
 pub fn parse_text(src: &str) -> Result<Model, Errors> {
     let mut errors = Errors::default();
     let tokens = lex_text(src, &mut errors);
-    Parser { t: tokens, i: 0, errors }.model()
+    Parser { t: tokens, i: 0, depth: 0, errors }.model()
 }
 
 /// Parses the tokens of an inline `eom::model! { model X { ... } }`.
 pub fn parse_tokens(ts: TokenStream) -> Result<Model, Errors> {
     let mut errors = Errors::default();
     let tokens = lex_tokens(ts, &mut errors);
-    Parser { t: tokens, i: 0, errors }.model()
+    Parser { t: tokens, i: 0, depth: 0, errors }.model()
+}
+
+/// Deepest nesting of an expression: parentheses, calls, indices, sums,
+/// unary signs, powers and components each add a level. The bundled models
+/// nest less than 20 levels; a deeper expression is an error at the token
+/// that crosses the limit (split it with `let`).
+pub const MAX_NESTING: usize = 256;
+
+fn too_deep() -> String {
+    format!(
+        "expression nested deeper than {MAX_NESTING} levels (the limit of parentheses, calls, \
+         signs, powers and components inside one another): split it with `let`"
+    )
 }
 
 /// Marker: an error was recorded, recover.
@@ -35,6 +54,8 @@ type P<T> = Result<T, Bail>;
 struct Parser {
     t: Vec<Token>,
     i: usize,
+    /// Current nesting of expressions (see [`MAX_NESTING`]).
+    depth: usize,
     errors: Errors,
 }
 
@@ -48,8 +69,9 @@ fn describe(t: &Tok) -> String {
     }
 }
 
-const KEYWORDS: [&str; 12] = [
+const KEYWORDS: [&str; 13] = [
     "small",
+    "limits",
     "index",
     "parameters",
     "inputs",
@@ -127,6 +149,18 @@ impl Parser {
         }
     }
 
+    /// Runs `f` one nesting level deeper, or fails at the current token
+    /// beyond [`MAX_NESTING`].
+    fn nested<T>(&mut self, f: impl FnOnce(&mut Parser) -> P<T>) -> P<T> {
+        if self.depth >= MAX_NESTING {
+            return self.fail(too_deep());
+        }
+        self.depth += 1;
+        let r = f(self);
+        self.depth -= 1;
+        r
+    }
+
     /// Skips to just after the next `;` at this nesting depth, or to (not
     /// past) the closing delimiter of the enclosing block.
     fn recover(&mut self) {
@@ -135,6 +169,10 @@ impl Parser {
             match self.peek() {
                 Tok::Eof => return,
                 Tok::Open(_) => depth += 1,
+                // A stray `)` or `]` (the rest of an expression that was
+                // abandoned inside its parentheses) is skipped; only a `}`
+                // closes the enclosing block.
+                Tok::Close(c) if depth == 0 && *c != '}' => {}
                 Tok::Close(_) => {
                     if depth == 0 {
                         return;
@@ -316,10 +354,40 @@ impl Parser {
                 }
                 m.small = Some((loc, order, names));
             }
+            "limits" => {
+                self.bump();
+                self.open('{')?;
+                let mut entries = Vec::new();
+                while *self.peek() != Tok::Close('}') {
+                    let name = self.name("`nodes`, `depth` or `terms`")?;
+                    if !["nodes", "depth", "terms"].contains(&name.text.as_str()) {
+                        self.errors.push(
+                            &name.loc,
+                            format!("unknown limit `{}`: expected `nodes`, `depth` or `terms`", name.text),
+                        );
+                    }
+                    self.punct(':')?;
+                    let at = self.loc();
+                    let v = self.integer()?;
+                    if v <= 0 {
+                        self.errors.push(&at, format!("a limit must be a positive integer, found {v}"));
+                    }
+                    entries.push((name, v.max(0) as u64, at));
+                    if !self.eat_punct(',') {
+                        break;
+                    }
+                }
+                self.close('}')?;
+                if m.limits.is_some() {
+                    self.errors.push(&loc, "duplicate declaration: `limits` block given twice");
+                }
+                m.limits = Some((loc, entries));
+            }
             _ => {
                 return self.fail(format!(
                     "unknown item `{kw}`: expected one of `index`, `parameters`, `inputs`, `coordinates`, \
-                     `quasi_velocities`, `kinematics`, `let`, `kinetic`, `potential`, `dissipation`, `forces`, `small`"
+                     `quasi_velocities`, `kinematics`, `let`, `kinetic`, `potential`, `dissipation`, `forces`, \
+                     `small`, `limits`"
                 ));
             }
         }
@@ -333,6 +401,9 @@ impl Parser {
                 Ok(v) => {
                     self.bump();
                     Ok(if neg { -v } else { v })
+                }
+                Err(_) if s.chars().all(|c| c.is_ascii_digit() || c == '_') => {
+                    self.fail(format!("integer `{s}` is out of range (at most {})", i64::MAX))
                 }
                 Err(_) => self.fail(format!("expected an integer, found `{s}`")),
             },
@@ -429,44 +500,41 @@ impl Parser {
         Ok(Kinematic { lhs, loc, rhs })
     }
 
-    /// expr := term (('+' | '-') term)*
+    /// expr := term (('+' | '-') term)*, one level deeper than its context.
     fn expr(&mut self) -> P<Expr> {
-        let mut lhs = self.product()?;
-        loop {
-            let op = match self.peek() {
-                Tok::Punct('+', _) => BinOp::Add,
-                Tok::Punct('-', _) => BinOp::Sub,
-                _ => return Ok(lhs),
-            };
-            let loc = self.bump().loc;
-            let rhs = self.product()?;
-            lhs = Expr::Binary(op, Box::new(lhs), Box::new(rhs), loc);
-        }
+        self.nested(|p| p.chain(&[('+', BinOp::Add), ('-', BinOp::Sub)], Parser::product))
     }
 
+    /// term := unary (('*' | '/') unary)*
     fn product(&mut self) -> P<Expr> {
-        let mut lhs = self.unary()?;
+        self.chain(&[('*', BinOp::Mul), ('/', BinOp::Div)], Parser::unary)
+    }
+
+    /// `operand (op operand)*` for the operators `ops`, as a flat chain.
+    fn chain(&mut self, ops: &[(char, BinOp)], operand: fn(&mut Parser) -> P<Expr>) -> P<Expr> {
+        let first = operand(self)?;
+        let mut rest = Vec::new();
         loop {
             let op = match self.peek() {
-                Tok::Punct('*', _) => BinOp::Mul,
-                Tok::Punct('/', _) => BinOp::Div,
-                _ => return Ok(lhs),
+                Tok::Punct(c, _) => ops.iter().find(|(o, _)| o == c).map(|&(_, op)| op),
+                _ => None,
             };
+            let Some(op) = op else { break };
             let loc = self.bump().loc;
-            let rhs = self.unary()?;
-            lhs = Expr::Binary(op, Box::new(lhs), Box::new(rhs), loc);
+            rest.push((op, loc, operand(self)?));
         }
+        Ok(if rest.is_empty() { first } else { Expr::Chain(Box::new(first), rest) })
     }
 
     fn unary(&mut self) -> P<Expr> {
         if self.is_punct('-') {
             let loc = self.bump().loc;
-            let e = self.unary()?;
+            let e = self.nested(Parser::unary)?;
             return Ok(Expr::Neg(Box::new(e), loc));
         }
         if self.is_punct('+') {
             self.bump();
-            return self.unary();
+            return self.nested(Parser::unary);
         }
         self.power()
     }
@@ -475,15 +543,20 @@ impl Parser {
         let base = self.postfix()?;
         if self.is_punct('^') {
             let loc = self.bump().loc;
-            let exp = self.unary()?; // right-associative; allows x^-1
-            return Ok(Expr::Binary(BinOp::Pow, Box::new(base), Box::new(exp), loc));
+            let exp = self.nested(Parser::unary)?; // right-associative; allows x^-1
+            return Ok(Expr::Pow(Box::new(base), Box::new(exp), loc));
         }
         Ok(base)
     }
 
     fn postfix(&mut self) -> P<Expr> {
         let mut e = self.primary()?;
+        let mut levels = 0;
         while self.is_punct('.') && !matches!(self.peek_at(1), Tok::Punct('.', _)) {
+            levels += 1;
+            if self.depth + levels > MAX_NESTING {
+                return self.fail(too_deep());
+            }
             self.bump();
             let f = self.name("a component name (`x`, `y` or `z`)")?;
             e = Expr::Field(Box::new(e), f);
@@ -509,6 +582,10 @@ impl Parser {
             Tok::Number(s) => {
                 let loc = self.bump().loc;
                 match Num::parse_literal(&s) {
+                    Some(Num::Float(x)) if !x.is_finite() => {
+                        self.errors.push(&loc, format!("`{s}` overflows the range of f64 (about ±1.8e308)"));
+                        Err(Bail)
+                    }
                     Some(n) => Ok(Expr::Num(n, loc)),
                     None => {
                         self.errors.push(&loc, format!("`{s}` is not a decimal number"));
@@ -593,7 +670,7 @@ mod tests {
     fn unary_minus_binds_looser_than_power() {
         let m = parse_text("model A { coordinates { x } kinetic = -x^2; }").ok().unwrap_or_default();
         match m.kinetic.map(|k| k.1) {
-            Some(Expr::Neg(inner, _)) => assert!(matches!(*inner, Expr::Binary(BinOp::Pow, ..))),
+            Some(Expr::Neg(inner, _)) => assert!(matches!(*inner, Expr::Pow(..))),
             other => panic!("unexpected {other:?}"),
         }
     }

@@ -33,8 +33,27 @@ pub fn latex(pool: &Pool, e: ExprId) -> String {
     render(pool, e, Syntax::Latex)
 }
 
-/// Prints `e` in the given syntax.
+/// Most nodes an expression written out as a tree may have to be printed:
+/// a DAG shares sub-expressions that its printed text repeats, so the text
+/// can be exponentially longer than the DAG; past this the text would be
+/// unreadable anyway.
+pub const MAX_PRINTED_NODES: u64 = 200_000;
+
+/// Prints `e` in the given syntax; an expression larger than
+/// [`MAX_PRINTED_NODES`] written out is printed as a note of its sizes.
 pub fn render(pool: &Pool, e: ExprId, syntax: Syntax) -> String {
+    let tree = pool.tree_size(&[e]);
+    if tree > MAX_PRINTED_NODES {
+        let dag = pool.dag_size(&[e]);
+        let note = format!(
+            "not printed: {tree} nodes written out (more than {MAX_PRINTED_NODES}), {dag} distinct \
+             (evaluate it with `eom eval`)"
+        );
+        return match syntax {
+            Syntax::Text => format!("/* {note} */"),
+            Syntax::Latex => format!("\\text{{({note})}}").replace("`", ""),
+        };
+    }
     let mut p = Printer { pool, syntax };
     p.expr(e).0
 }
