@@ -230,7 +230,23 @@ enum Command {
     },
 }
 
+/// On SIGINT, SIGTERM or SIGHUP: removes this process's temporary files
+/// and staging directories (see `eom_runtime::temporaries`) and exits with
+/// 128 + the signal number, as a shell reports a process killed by it.
+fn remove_temporaries_on_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else { return };
+    std::thread::spawn(move || {
+        if let Some(sig) = signals.forever().next() {
+            eom_runtime::temporaries::remove_temporaries();
+            eprintln!("eom: stopped by signal {sig}; its temporary files are removed");
+            std::process::exit(128 + sig);
+        }
+    });
+}
+
 fn main() -> ExitCode {
+    remove_temporaries_on_signals();
     let cli = Cli::parse();
     match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,

@@ -39,8 +39,94 @@ impl fmt::Display for StateError {
 
 impl std::error::Error for StateError {}
 
+/// Every problem of a state file, in the order found (each a [`StateError`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StateErrors(pub Vec<StateError>);
+
+impl fmt::Display for StateErrors {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, e) in self.0.iter().enumerate() {
+            if i > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{e}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for StateErrors {}
+
 fn err(key: &str, msg: impl Into<String>) -> StateError {
     StateError { key: key.to_string(), msg: msg.into() }
+}
+
+/// The keys that a JSON text gives twice in one object, as paths
+/// (`parameters.m`, `inputs`): serde_json keeps the last silently, so a
+/// state file that sets a value twice would run with one of them unseen.
+/// Empty for text that is not JSON (its parse error is reported elsewhere).
+pub fn duplicate_keys(text: &str) -> Vec<String> {
+    use serde::de::{DeserializeSeed, MapAccess, SeqAccess, Visitor};
+    use std::cell::RefCell;
+
+    struct Walk<'a> {
+        path: String,
+        found: &'a RefCell<Vec<String>>,
+    }
+    impl<'de> DeserializeSeed<'de> for Walk<'_> {
+        type Value = ();
+        fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+            d.deserialize_any(self)
+        }
+    }
+    impl<'de> Visitor<'de> for Walk<'_> {
+        type Value = ();
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("any JSON value")
+        }
+        fn visit_bool<E>(self, _: bool) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_i64<E>(self, _: i64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_u64<E>(self, _: u64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_f64<E>(self, _: f64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_str<E>(self, _: &str) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_unit<E>(self) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<(), A::Error> {
+            let mut i = 0;
+            while a.next_element_seed(Walk { path: format!("{}[{i}]", self.path), found: self.found })?.is_some() {
+                i += 1;
+            }
+            Ok(())
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut a: A) -> Result<(), A::Error> {
+            let mut seen = std::collections::HashSet::new();
+            while let Some(k) = a.next_key::<String>()? {
+                let path = if self.path.is_empty() { k.clone() } else { format!("{}.{k}", self.path) };
+                if !seen.insert(k) {
+                    self.found.borrow_mut().push(path.clone());
+                }
+                a.next_value_seed(Walk { path, found: self.found })?;
+            }
+            Ok(())
+        }
+    }
+    let found = RefCell::new(Vec::new());
+    let mut de = serde_json::Deserializer::from_str(text);
+    match (Walk { path: String::new(), found: &found }).deserialize(&mut de) {
+        Ok(()) => found.into_inner(),
+        Err(_) => Vec::new(),
+    }
 }
 
 /// A point of evaluation: the value of every symbol of the model, indexed
@@ -67,42 +153,46 @@ impl Point {
     }
 }
 
-/// Reads a state file's text against a derived model.
-pub fn parse_state(eq: &Equations, text: &str) -> Result<Point, StateError> {
-    let v: Value = serde_json::from_str(text).map_err(|e| err("(file)", format!("not valid JSON: {e}")))?;
-    let Value::Object(top) = v else { return Err(err("(file)", "expected a JSON object")) };
+/// Reads a state file's text against a derived model. Every problem is
+/// reported: each unknown, missing or repeated key, wrong shape and
+/// non-finite number, with its key.
+pub fn parse_state(eq: &Equations, text: &str) -> Result<Point, StateErrors> {
+    let v: Value =
+        serde_json::from_str(text).map_err(|e| StateErrors(vec![err("(file)", format!("not valid JSON: {e}"))]))?;
+    let Value::Object(top) = v else { return Err(StateErrors(vec![err("(file)", "expected a JSON object")])) };
+    let mut errors: Vec<StateError> =
+        duplicate_keys(text).into_iter().map(|k| err(&k, "given twice (JSON keeps only the last)")).collect();
     let m = &eq.model;
     let mut values = vec![0.0; m.pool.symbols().len()];
     const KEYS: [&str; 6] = ["t", "parameters", "parameter_rates", "coordinates", "velocities", "inputs"];
     for k in top.keys() {
         if !KEYS.contains(&k.as_str()) {
-            return Err(err(k, format!("unknown key; expected one of {}", KEYS.join(", "))));
+            errors.push(err(k, format!("unknown key; expected one of {}", KEYS.join(", "))));
         }
     }
     let t = match top.get("t") {
         None => 0.0,
-        Some(v) => number(v, "t")?,
+        Some(v) => number(v, "t").unwrap_or_else(|e| {
+            errors.push(e);
+            0.0
+        }),
     };
     values[m.time.0 as usize] = t;
-    section(&top, "parameters", &m.params, &mut values, |k| vec![m.params.elements[k].sym], None)?;
+    let mut read = |name: &str, table: &Table, syms: &dyn Fn(usize) -> Vec<SymId>, extra: Extra<'_>| {
+        section(&top, name, table, &mut values, syms, extra, &mut errors)
+    };
+    read("parameters", &m.params, &|k| vec![m.params.elements[k].sym], None);
     // Rates: only the time-varying families.
     let varying = Table {
         families: m.params.families.iter().filter(|f| f.varying.is_some()).cloned().collect(),
         elements: m.params.elements.clone(),
     };
-    section(
-        &top,
-        "parameter_rates",
-        &varying,
-        &mut values,
-        |k| m.param_rates[k].clone(),
-        Some(&|f: &Family| f.varying.unwrap_or(1)),
-    )?;
-    section(&top, "inputs", &m.inputs, &mut values, |k| vec![m.inputs.elements[k].sym], None)?;
-    section(&top, "coordinates", &m.coords, &mut values, |k| vec![m.coords.elements[k].sym], None)?;
+    read("parameter_rates", &varying, &|k| m.param_rates[k].clone(), Some(&|f: &Family| f.varying.unwrap_or(1)));
+    read("inputs", &m.inputs, &|k| vec![m.inputs.elements[k].sym], None);
+    read("coordinates", &m.coords, &|k| vec![m.coords.elements[k].sym], None);
     let vel = velocity_table(eq);
-    section(&top, "velocities", &vel, &mut values, |k| vec![m.velocities[k].sym], None)?;
-    Ok(Point { values, t })
+    read("velocities", &vel, &|k| vec![m.velocities[k].sym], None);
+    if errors.is_empty() { Ok(Point { values, t }) } else { Err(StateErrors(errors)) }
 }
 
 /// A state file's JSON for `point` (the inverse of [`parse_state`]): every
@@ -200,36 +290,46 @@ fn kind(v: &Value) -> &'static str {
 
 type Extra<'a> = Option<&'a dyn Fn(&Family) -> u8>;
 
+/// Reads one section (`parameters`, ...) into `values`, recording every
+/// problem in `errors`.
 fn section(
     top: &serde_json::Map<String, Value>,
     name: &str,
     table: &Table,
     values: &mut [f64],
-    syms: impl Fn(usize) -> Vec<SymId>,
+    syms: &dyn Fn(usize) -> Vec<SymId>,
     extra: Extra<'_>,
-) -> Result<(), StateError> {
+    errors: &mut Vec<StateError>,
+) {
     let obj = match top.get(name) {
-        None if table.families.is_empty() => return Ok(()),
-        None => return Err(err(name, format!("missing; expected values for {}", list(table)))),
+        None if table.families.is_empty() => return,
+        None => return errors.push(err(name, format!("missing; expected values for {}", list(table)))),
         Some(Value::Object(o)) => o,
-        Some(v) => return Err(err(name, format!("expected an object, found {}", kind(v)))),
+        Some(v) => return errors.push(err(name, format!("expected an object, found {}", kind(v)))),
     };
     for k in obj.keys() {
         if !table.families.iter().any(|f| &f.name == k) {
             let expected = if table.families.is_empty() { "none are declared".to_string() } else { list(table) };
-            return Err(err(&format!("{name}.{k}"), format!("not declared in the model; expected {expected}")));
+            errors.push(err(&format!("{name}.{k}"), format!("not declared in the model; expected {expected}")));
         }
     }
     for f in &table.families {
         let key = format!("{name}.{}", f.name);
-        let v = obj.get(&f.name).ok_or_else(|| err(&key, "missing"))?;
+        let Some(v) = obj.get(&f.name) else {
+            errors.push(err(&key, "missing"));
+            continue;
+        };
         let order = extra.map(|e| e(f) as usize).filter(|&o| o > 1);
         let mut dims = f.dims.clone();
         if let Some(o) = order {
             dims.push(o);
         }
         let mut flat = Vec::new();
-        read_shape(v, &dims, &key, &mut flat)?;
+        let before = errors.len();
+        read_shape(v, &dims, &key, &mut flat, errors);
+        if errors.len() > before {
+            continue;
+        }
         let per = order.unwrap_or(1);
         for k in 0..f.len() {
             let s = syms(f.start + k);
@@ -238,7 +338,6 @@ fn section(
             }
         }
     }
-    Ok(())
 }
 
 fn list(t: &Table) -> String {
@@ -249,21 +348,22 @@ fn list(t: &Table) -> String {
         .join(", ")
 }
 
-fn read_shape(v: &Value, dims: &[usize], key: &str, out: &mut Vec<f64>) -> Result<(), StateError> {
+/// Reads a value of shape `dims` (nested arrays) into `out`, recording
+/// every wrong shape or number in `errors`.
+fn read_shape(v: &Value, dims: &[usize], key: &str, out: &mut Vec<f64>, errors: &mut Vec<StateError>) {
     match dims.split_first() {
-        None => {
-            out.push(number(v, key)?);
-            Ok(())
-        }
+        None => match number(v, key) {
+            Ok(x) => out.push(x),
+            Err(e) => errors.push(e),
+        },
         Some((&n, rest)) => match v {
             Value::Array(a) if a.len() == n => {
                 for (i, x) in a.iter().enumerate() {
-                    read_shape(x, rest, &format!("{key}[{i}]"), out)?;
+                    read_shape(x, rest, &format!("{key}[{i}]"), out, errors);
                 }
-                Ok(())
             }
-            Value::Array(a) => Err(err(key, format!("expected an array of {n} elements, found {}", a.len()))),
-            other => Err(err(key, format!("expected an array of {n} elements, found {}", kind(other)))),
+            Value::Array(a) => errors.push(err(key, format!("expected an array of {n} elements, found {}", a.len()))),
+            other => errors.push(err(key, format!("expected an array of {n} elements, found {}", kind(other)))),
         },
     }
 }
@@ -294,5 +394,35 @@ mod tests {
         assert_eq!(back, p);
         assert_eq!(written["parameter_rates"]["L"], serde_json::json!([0.01, -0.002]));
         assert_eq!(written["velocities"]["th"], serde_json::json!([0.0, 0.3]));
+    }
+
+    /// Every problem of a file is reported, each with its key (issue 12:
+    /// only the first one was).
+    #[test]
+    fn every_problem_of_a_state_file_is_reported() {
+        let src = "model R { index k in 0..2; parameters { m, c[k] } coordinates { x, th[k] }
+            kinetic = 1/2*m*der(x)^2 + sum(k: 1/2*m*der(th[k])^2); dissipation = sum(k: c[k]*der(th[k])^2); }";
+        let eq = eom_symbolic::equations::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+        let text = r#"{ "t": "soon", "parameters": {"c": [0.1], "mass": 1},
+            "coordinates": {"x": 1.0, "th": [0.1, null]}, "extra": 3 }"#;
+        let e = parse_state(&eq, text).err().unwrap_or_else(|| panic!("accepted"));
+        let keys: Vec<&str> = e.0.iter().map(|e| e.key.as_str()).collect();
+        assert_eq!(
+            keys,
+            ["extra", "t", "parameters.mass", "parameters.m", "parameters.c", "coordinates.th[1]", "velocities"],
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn keys_given_twice_are_errors() {
+        let text = r#"{"t": 0, "parameters": {"m": 1, "m": 2, "c": [{"a": 1, "a": 1}]}, "t": 1}"#;
+        assert_eq!(duplicate_keys(text), ["parameters.m", "parameters.c[0].a", "t"]);
+        assert!(duplicate_keys(r#"{"a": {"b": 1}, "b": {"b": 2}}"#).is_empty());
+        let src = "model R { parameters { m } coordinates { x } kinetic = 1/2*m*der(x)^2; }";
+        let eq = eom_symbolic::equations::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+        let text = r#"{"parameters": {"m": 1, "m": 2}, "coordinates": {"x": 0}, "velocities": {"x": 0}}"#;
+        let e = parse_state(&eq, text).err().map(|e| e.to_string()).unwrap_or_default();
+        assert_eq!(e, "state file: `parameters.m`: given twice (JSON keeps only the last)");
     }
 }

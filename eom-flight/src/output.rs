@@ -10,6 +10,7 @@
 //! but a directory (a file, a device, a FIFO) is refused.
 
 use crate::error::{FlyError, io};
+use eom_runtime::temporaries::{register, release};
 use std::path::{Path, PathBuf};
 
 /// The file that marks a directory as written by an eom command.
@@ -54,7 +55,11 @@ impl Staging {
         std::fs::create_dir_all(&parent).map_err(io(&parent))?;
         let tmp = parent.join(format!(".{name}.partial-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&tmp);
-        std::fs::create_dir(&tmp).map_err(io(&tmp))?;
+        register(&tmp);
+        if let Err(e) = std::fs::create_dir(&tmp) {
+            release(&tmp);
+            return Err(io(&tmp)(e));
+        }
         Ok(Staging { out: out.to_path_buf(), tmp, committed: false })
     }
 
@@ -69,13 +74,16 @@ impl Staging {
         std::fs::write(self.tmp.join(MARKER), b"results of an eom command\n").map_err(io(&self.tmp))?;
         if self.out.exists() {
             let old = self.tmp.with_extension("old");
+            register(&old);
             std::fs::rename(&self.out, &old).map_err(io(&self.out))?;
             std::fs::rename(&self.tmp, &self.out).map_err(io(&self.out))?;
             let _ = std::fs::remove_dir_all(&old);
+            release(&old);
         } else {
             std::fs::rename(&self.tmp, &self.out).map_err(io(&self.out))?;
         }
         self.committed = true;
+        release(&self.tmp);
         Ok(())
     }
 }
@@ -84,6 +92,7 @@ impl Drop for Staging {
     fn drop(&mut self) {
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.tmp);
+            release(&self.tmp);
         }
     }
 }

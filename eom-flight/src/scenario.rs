@@ -299,6 +299,76 @@ pub enum ScenarioError {
     },
 }
 
+/// Most key errors (unknown, missing, mistyped) one reading reports.
+pub const MAX_KEY_ERRORS: usize = 100;
+
+/// The name between the first pair of backquotes of a serde message
+/// (`unknown field `x`, expected ...` → `x`).
+fn quoted(message: &str) -> Option<&str> {
+    let start = message.find('`')? + 1;
+    let len = message[start..].find('`')?;
+    Some(&message[start..start + len])
+}
+
+/// The value at a path of keys and `[i]` indices (an index past the end of
+/// an array of the reference takes its last element).
+fn at_path<'a>(mut v: &'a toml::Value, path: &[String]) -> Option<&'a toml::Value> {
+    for seg in path {
+        v = match seg.strip_prefix('[').and_then(|s| s.strip_suffix(']')).and_then(|i| i.parse::<usize>().ok()) {
+            Some(i) => {
+                let a = v.as_array()?;
+                a.get(i).or(a.last())?
+            }
+            None => v.as_table()?.get(seg.trim_start_matches('.'))?,
+        };
+    }
+    Some(v)
+}
+
+fn at_path_mut<'a>(mut v: &'a mut toml::Value, path: &[String]) -> Option<&'a mut toml::Value> {
+    for seg in path {
+        v = match seg.strip_prefix('[').and_then(|s| s.strip_suffix(']')).and_then(|i| i.parse::<usize>().ok()) {
+            Some(i) => v.as_array_mut()?.get_mut(i)?,
+            None => v.as_table_mut()?.get_mut(seg.trim_start_matches('.'))?,
+        };
+    }
+    Some(v)
+}
+
+/// Makes `value` get past a key error so that the next one can be found:
+/// removes an unknown key, gives a missing or mistyped one the reference's
+/// value. False when it cannot (the reading stops there).
+fn repair(value: &mut toml::Value, path: &[String], message: &str, reference: &toml::Value) -> bool {
+    let name = quoted(message).map(str::to_string);
+    if message.starts_with("unknown field") {
+        let Some(name) = name else { return false };
+        // The path ends at the unknown key or at the table holding it.
+        let parent = if path.last().map(|s| s.trim_start_matches('.')) == Some(name.as_str()) {
+            &path[..path.len() - 1]
+        } else {
+            path
+        };
+        return at_path_mut(value, parent).and_then(|t| t.as_table_mut()).and_then(|t| t.remove(&name)).is_some();
+    }
+    if message.starts_with("missing field") {
+        let Some(name) = name else { return false };
+        let mut full = path.to_vec();
+        full.push(name.clone());
+        let Some(r) = at_path(reference, &full).cloned() else { return false };
+        return match at_path_mut(value, path).and_then(|t| t.as_table_mut()) {
+            Some(t) => t.insert(name, r).is_none(),
+            None => false,
+        };
+    }
+    // A value of the wrong type or shape: the reference's value.
+    let (Some(r), Some(slot)) = (at_path(reference, path).cloned(), at_path_mut(value, path)) else { return false };
+    if *slot == r {
+        return false;
+    }
+    *slot = r;
+    true
+}
+
 struct Check(Vec<ScenarioError>);
 
 impl Check {
@@ -351,10 +421,38 @@ impl Check {
 
 impl Scenario {
     /// Reads and checks a scenario. All value errors are returned together.
+    ///
+    /// A key unknown, missing or of the wrong type is reported with its
+    /// dotted path, and every such key is found, not only the first: after
+    /// each, the reading goes on with the key removed (unknown), or given
+    /// the built-in scenario's value (missing or mistyped), up to
+    /// [`MAX_KEY_ERRORS`]. Values are checked only when every key is right.
     pub fn from_toml(text: &str) -> Result<Scenario, Vec<ScenarioError>> {
-        let s: Scenario = toml::from_str(text).map_err(|e| vec![ScenarioError::Syntax(e.to_string())])?;
-        s.check()?;
-        Ok(s)
+        let table: toml::Table =
+            text.parse().map_err(|e: toml::de::Error| vec![ScenarioError::Syntax(e.to_string())])?;
+        let reference: toml::Value =
+            crate::PAPER_SCENARIO.parse::<toml::Table>().map(toml::Value::Table).unwrap_or(toml::Value::Boolean(false));
+        let mut value = toml::Value::Table(table);
+        let mut errors = Vec::new();
+        loop {
+            match serde_path_to_error::deserialize::<_, Scenario>(value.clone()) {
+                Ok(s) if errors.is_empty() => {
+                    s.check()?;
+                    return Ok(s);
+                }
+                Ok(_) => return Err(errors),
+                Err(e) => {
+                    let segments: Vec<String> = e.path().iter().map(|s| s.to_string()).collect();
+                    let path = e.path().to_string();
+                    let message = e.into_inner().message().to_string();
+                    let at = if segments.is_empty() { String::new() } else { format!("`{path}`: ") };
+                    errors.push(ScenarioError::Syntax(format!("{at}{message}")));
+                    if errors.len() >= MAX_KEY_ERRORS || !repair(&mut value, &segments, &message, &reference) {
+                        return Err(errors);
+                    }
+                }
+            }
+        }
     }
 
     /// Checks every value (see the field documentation for the ranges).
@@ -541,5 +639,51 @@ impl Scenario {
             c.0.extend(crate::dispersion::spec::check(self, ds));
         }
         if c.0.is_empty() { Ok(()) } else { Err(c.0) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every unknown, missing and mistyped key of a file is reported with
+    /// its path (issue 12: only the first one was), and nothing runs.
+    #[test]
+    fn every_key_error_is_reported() {
+        let text = crate::PAPER_SCENARIO
+            .replacen("[flight]", "[flight]\nspeed_of_light = 3e8", 1)
+            .replacen("[site]", "[site]\nmoon = true", 1)
+            .replacen("[control]", "[control]\nextra_gain = 1.0", 1);
+        // A missing key: drop the guidance table's first key line.
+        let g = text.find("[guidance]").unwrap_or(0);
+        let key_line = text[g..]
+            .lines()
+            .skip(1)
+            .find(|l| l.contains('=') && !l.trim_start().starts_with('#'))
+            .unwrap_or("")
+            .to_string();
+        let missing = key_line.split('=').next().unwrap_or("").trim().to_string();
+        let at = g + text[g..].find(&key_line).unwrap_or(0);
+        let text = format!("{}{}", &text[..at], &text[at + key_line.len()..]);
+        let errors = Scenario::from_toml(&text).err().unwrap_or_default();
+        let all: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+        let joined = all.join("\n");
+        assert_eq!(all.len(), 4, "{joined}");
+        assert!(joined.contains("`flight.speed_of_light`: unknown field `speed_of_light`"), "{joined}");
+        assert!(joined.contains("unknown field `moon`"), "{joined}");
+        assert!(joined.contains("unknown field `extra_gain`"), "{joined}");
+        assert!(joined.contains(&format!("`guidance`: missing field `{missing}`")), "{joined}");
+    }
+
+    #[test]
+    fn mistyped_keys_are_all_reported() {
+        let text = crate::PAPER_SCENARIO
+            .replacen("[flight]", "[flight]\n", 1)
+            .replace("duration = ", "duration = \"long\" #")
+            .replace("latitude_deg = ", "latitude_deg = [1] #");
+        let errors = Scenario::from_toml(&text).err().unwrap_or_default();
+        let joined = errors.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("\n");
+        assert!(joined.contains("`flight.duration`: invalid type: string \"long\""), "{joined}");
+        assert!(joined.contains("`site.latitude_deg`: invalid type: sequence"), "{joined}");
     }
 }

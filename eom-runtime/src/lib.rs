@@ -24,6 +24,7 @@ pub mod linsolve;
 pub mod model;
 pub mod record;
 pub mod system;
+pub mod temporaries;
 
 pub use elimination::Elimination;
 pub use error::{EvalError, SimError, SimErrorKind};

@@ -22,7 +22,8 @@ impl CsvRecorder {
     pub fn create(path: &Path, header: &[String]) -> std::io::Result<CsvRecorder> {
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out.csv");
         let tmp = path.with_file_name(format!(".{name}.tmp"));
-        let file = File::create(&tmp)?;
+        crate::temporaries::register(&tmp);
+        let file = File::create(&tmp).inspect_err(|_| crate::temporaries::release(&tmp))?;
         let mut w = csv::Writer::from_writer(BufWriter::new(file));
         w.write_record(header).map_err(std::io::Error::other)?;
         Ok(CsvRecorder { target: path.to_path_buf(), tmp, writer: Some(w), rows: 0 })
@@ -49,7 +50,12 @@ impl CsvRecorder {
             let file = inner.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
             file.sync_all()?;
         }
-        std::fs::rename(&self.tmp, &self.target)?;
+        let r = std::fs::rename(&self.tmp, &self.target);
+        if r.is_err() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+        crate::temporaries::release(&self.tmp);
+        r?;
         Ok(self.target.clone())
     }
 }
@@ -59,6 +65,7 @@ impl Drop for CsvRecorder {
         if self.writer.is_some() {
             self.writer = None;
             let _ = std::fs::remove_file(&self.tmp);
+            crate::temporaries::release(&self.tmp);
         }
     }
 }

@@ -110,6 +110,8 @@ pub fn write(path: &Path, layout: &Layout, rows: &[Row], metadata: &[(String, St
     );
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("table");
     let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    eom_runtime::temporaries::register(&tmp);
+    let _release = Release(&tmp);
     let file = std::fs::File::create(&tmp).map_err(io(&tmp))?;
     let result = (|| {
         let mut w = SerializedFileWriter::new(file, schema, props).map_err(pq(path))?;
@@ -270,5 +272,14 @@ mod tests {
         write(&path, &layout, &rows, &meta).unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), first);
         let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// Forgets a registered temporary when dropped (renamed or removed by then).
+struct Release<'a>(&'a Path);
+
+impl Drop for Release<'_> {
+    fn drop(&mut self) {
+        eom_runtime::temporaries::release(self.0);
     }
 }

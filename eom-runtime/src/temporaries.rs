@@ -1,0 +1,45 @@
+//! The temporary files and directories of this process (a `.NAME.tmp`
+//! being written, a `.NAME.partial-PID` staging directory): each is
+//! registered while it exists, so that a command stopped by a signal
+//! (SIGINT, SIGTERM, SIGHUP: the `eom` command's handler calls
+//! [`remove_temporaries`]) leaves none behind.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The temporary files and staging directories of this process that exist
+/// now: what [`remove_temporaries`] removes when a signal stops the command.
+static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Records a temporary file or directory (until [`release`]).
+pub fn register(path: &Path) {
+    if let Ok(mut t) = TEMPORARIES.lock() {
+        t.push(path.to_path_buf());
+    }
+}
+
+/// Forgets a temporary: it was renamed into place or removed.
+pub fn release(path: &Path) {
+    if let Ok(mut t) = TEMPORARIES.lock()
+        && let Some(i) = t.iter().rposition(|p| p == path)
+    {
+        t.remove(i);
+    }
+}
+
+/// Removes every registered temporary (files and directories): called when
+/// SIGINT, SIGTERM or SIGHUP stops a command, so that it leaves no
+/// `.NAME.tmp` or `.NAME.partial-PID` behind.
+pub fn remove_temporaries() {
+    let paths = match TEMPORARIES.lock() {
+        Ok(mut t) => std::mem::take(&mut *t),
+        Err(_) => return,
+    };
+    for p in paths {
+        if p.is_dir() {
+            let _ = std::fs::remove_dir_all(&p);
+        } else {
+            let _ = std::fs::remove_file(&p);
+        }
+    }
+}
