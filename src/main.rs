@@ -42,6 +42,11 @@ enum Command {
         /// Truncation order (default: the model's, else 1).
         #[arg(long)]
         order: Option<usize>,
+        /// Print only the truncated equations (of --small or the model's
+        /// `small` block), long ones broken into lines of about 100
+        /// characters, not the full equations first.
+        #[arg(long)]
+        truncated_only: bool,
     },
     /// Evaluate the equations at one state and print JSON.
     Eval {
@@ -64,6 +69,10 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Only read and check the scenario (every bad key and value: exit
+        /// 2) and list the flights it has; fly nothing, write nothing.
+        #[arg(long)]
+        check: bool,
     },
     /// Frozen-time stability along the nominal trajectory: closed- and
     /// open-loop modes (rigid, slosh, bending, actuator, controller) with and
@@ -282,14 +291,14 @@ const MAX_LINE: usize = 1000;
 
 fn run(cmd: Command) -> Result<(), Fail> {
     match cmd {
-        Command::Derive { model, latex, linearize, small, order } => {
-            cmd::derive::run(&model, latex, linearize, small, order)
+        Command::Derive { model, latex, linearize, small, order, truncated_only } => {
+            cmd::derive::run(&model, latex, linearize, small, order, truncated_only)
         }
         Command::Eval { model, state } => cmd::eval::run(&model, &state),
         Command::Simulate { model, state, until, out, method, dt, tol } => {
             cmd::simulate::run(&model, &state, until, out, method, dt, tol)
         }
-        Command::Fly { scenario, out, quiet } => cmd::fly::run(scenario.as_deref(), &out, quiet),
+        Command::Fly { scenario, out, quiet, check } => cmd::fly::run(scenario.as_deref(), &out, quiet, check),
         Command::Stability { scenario, times, out, quiet } => {
             cmd::stability::run(scenario.as_deref(), times.as_deref(), &out, quiet)
         }

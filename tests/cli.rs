@@ -187,8 +187,9 @@ fn launcher_truncated_equations_print_as_latex() {
     assert_eq!(code, 0, "{err}");
     let trunc = out.split("equations to order 1").nth(1).unwrap_or_default();
     assert!(trunc.contains("\\begin{align}") && trunc.contains("\\end{align}"), "{trunc}");
-    // one line per velocity: 6 rigid, 12 pendulum angles, 4 bending
-    assert_eq!(trunc.lines().filter(|l| l.ends_with("\\\\")).count(), 22, "{trunc}");
+    // one equation per velocity (6 rigid, 12 pendulum angles, 4 bending),
+    // each labelled on its last line
+    assert_eq!(trunc.lines().filter(|l| l.contains("= 0 && (")).count(), 22, "{trunc}");
     let (code, _, err) = eom(&["derive", &model_path("models/launcher.eom"), "--small", "nonexistent"]);
     assert_eq!(code, 2);
     assert!(err.contains("`nonexistent` in the small quantities is not a declared name"), "{err}");
@@ -290,4 +291,85 @@ fn state_writes_the_launcher_model_along_the_flight() {
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("th1"), "{err}");
+}
+
+/// Issue 12: `--truncated-only` prints the truncated equations alone,
+/// broken into lines (the full equations came first, one line of 41 kB).
+#[test]
+fn truncated_equations_alone_in_readable_lines() {
+    let launcher = model_path("models/launcher.eom");
+    let small = "psi_z,psi_y,eta_y,eta_z,v,w,p,q,r";
+    for latex in [false, true] {
+        let mut args = vec!["derive", &launcher, "--small", small, "--truncated-only"];
+        if latex {
+            args.push("--latex");
+        }
+        let (code, out, err) = eom(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.trim_start().starts_with("equations to order 1"), "{}", &out[..out.len().min(300)]);
+        assert!(!out.contains("mass matrix"), "the full equations were printed too");
+        let equations = out.lines().filter(|l| l.ends_with("= 0") || l.contains("= 0 && (")).count();
+        assert_eq!(equations, 22, "{out}");
+        let longest = out.lines().map(str::len).max().unwrap_or(0);
+        assert!(longest < 400, "a line of {longest} characters");
+        assert!(out.lines().count() > 2 * 22, "no equation was broken into lines");
+    }
+    let (code, _, err) = eom(&["derive", &model_path("models/examples/cart_pole.eom"), "--truncated-only"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--truncated-only needs the small quantities"), "{err}");
+}
+
+/// Issue 12: a command stopped by SIGTERM, SIGINT or SIGHUP removes its
+/// staging directory and temporaries and leaves `--out` as it was.
+#[test]
+fn a_signal_leaves_no_temporaries() {
+    let dir = std::env::temp_dir().join(format!("eom-signal-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    for (sig, code) in [("TERM", 143), ("INT", 130), ("HUP", 129)] {
+        let out = dir.join(format!("out-{sig}"));
+        let child = Command::new(env!("CARGO_BIN_EXE_eom"))
+            .args(["fly", "--quiet", "--out"])
+            .arg(&out)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap_or_else(|e| panic!("{e}"));
+        // Wait for the staging directory, then signal.
+        let staging = format!(".out-{sig}.partial-{}", child.id());
+        let t0 = std::time::Instant::now();
+        while !dir.join(&staging).exists() {
+            assert!(t0.elapsed().as_secs() < 60, "no staging directory {staging}");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let killed = Command::new("kill").args([format!("-{sig}"), child.id().to_string()]).status();
+        assert!(killed.is_ok_and(|s| s.success()));
+        let result = child.wait_with_output().unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(result.status.code(), Some(code), "{}", String::from_utf8_lossy(&result.stderr));
+        assert!(String::from_utf8_lossy(&result.stderr).contains("temporary files are removed"));
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .map(|d| d.filter_map(|e| e.ok()).map(|e| e.file_name()).collect())
+            .unwrap_or_default();
+        assert!(left.is_empty(), "left behind after SIG{sig}: {left:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 12: `eom fly --check` reads a scenario, reports every key error
+/// (exit 2) and flies nothing.
+#[test]
+fn fly_check_reports_every_key_error_and_flies_nothing() {
+    let (code, out, err) = eom(&["fly", "--check"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("the scenario is valid:"), "{out}");
+    let text = eom::flight::PAPER_SCENARIO.replacen("[flight]", "[flight]\nwarp = 9", 1).replacen(
+        "[site]",
+        "[site]\naltitude_of_moon = 1",
+        1,
+    );
+    let bad = tmp("two-unknown.toml", &text);
+    let (code, _, err) = eom(&["fly", &bad, "--check"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("`flight.warp`: unknown field `warp`"), "{err}");
+    assert!(err.contains("`site.altitude_of_moon`: unknown field `altitude_of_moon`"), "{err}");
 }

@@ -66,7 +66,9 @@ impl Expr {
     pub fn loc(&self) -> &Loc {
         match self {
             Expr::Num(_, l) | Expr::Neg(_, l) | Expr::Pow(_, _, l) => l,
-            Expr::Chain(_, ops) if !ops.is_empty() => &ops[0].1,
+            // The last operator: it forms the chain's value (as the
+            // outermost operator of `(a op b) op c`).
+            Expr::Chain(_, ops) if !ops.is_empty() => &ops[ops.len() - 1].1,
             Expr::Var(n, _) | Expr::Call(n, _) | Expr::Sum(n, _, _) => &n.loc,
             Expr::Field(e, _) | Expr::Chain(e, _) => e.loc(),
         }
@@ -127,6 +129,10 @@ pub struct Index {
     pub hi: i64,
 }
 
+/// One entry of `limits { ... }`: the limit's name, its value, and the
+/// value's position.
+pub type Limit = (Name, u64, Loc);
+
 /// A whole model.
 #[derive(Clone, Debug, Default)]
 pub struct Model {
@@ -160,9 +166,8 @@ pub struct Model {
     /// with the keyword's position.
     pub small: Option<(Loc, usize, Vec<Name>)>,
     /// Raised bounds on the work of a derivation: `limits { nodes: N,
-    /// depth: N, terms: N }`, with the keyword's position; each entry with
-    /// the position of its value.
-    pub limits: Option<(Loc, Vec<(Name, u64, Loc)>)>,
+    /// depth: N, terms: N }`, with the keyword's position.
+    pub limits: Option<(Loc, Vec<Limit>)>,
     /// Position of the closing brace (for "missing" errors).
     pub end: Option<Loc>,
 }

@@ -69,7 +69,8 @@ fn describe(t: &Tok) -> String {
     }
 }
 
-const KEYWORDS: [&str; 13] = [
+/// The keywords that begin a model item.
+pub const KEYWORDS: [&str; 13] = [
     "small",
     "limits",
     "index",

@@ -13,15 +13,27 @@ pub fn run(
     linearize: bool,
     small: Option<Vec<String>>,
     order: Option<usize>,
+    truncated_only: bool,
 ) -> Result<(), Fail> {
     let it = load(model)?;
     let syntax = if latex { Syntax::Latex } else { Syntax::Text };
-    emit(describe(&it, syntax));
+    let declared = it.eq.model.small.clone();
+    let small = small.or_else(|| declared.as_ref().map(|d| d.0.clone()));
+    if truncated_only && small.is_none() {
+        return Err(Fail(
+            2,
+            format!(
+                "--truncated-only needs the small quantities: give --small, or a `small` block in {}",
+                model.display()
+            ),
+        ));
+    }
+    if !truncated_only {
+        emit(describe(&it, syntax));
+    }
     if linearize {
         emit(describe_jacobians(&it, syntax));
     }
-    let declared = it.eq.model.small.clone();
-    let small = small.or_else(|| declared.as_ref().map(|d| d.0.clone()));
     if let Some(small) = small {
         let order = order.or(declared.map(|d| d.1)).unwrap_or(1);
         if !(1..=4).contains(&order) {
@@ -161,13 +173,59 @@ fn describe_truncated(it: &Interpreter, small: &[String], order: usize, syntax: 
     }
     for (v, e) in eq.model.velocities.iter().zip(&eqs) {
         let name = &p.symbol(v.sym).name;
+        let terms = top_level_terms(&render(p, *e, syntax));
         match syntax {
-            Syntax::Latex => s += &format!("&{} = 0 && ({}) \\\\\n", render(p, *e, syntax), latex_name(name)),
-            Syntax::Text => s += &format!("  [{name}] {} = 0\n", render(p, *e, syntax)),
+            Syntax::Latex => {
+                s += &format!("&{} = 0 && ({}) \\\\\n", wrap(&terms, LINE, "\\\\\n&\\quad "), latex_name(name))
+            }
+            Syntax::Text => s += &format!("  [{name}] {} = 0\n", wrap(&terms, LINE, "\n      ")),
         }
     }
     if syntax == Syntax::Latex {
         s += "\\end{align}\n";
     }
     Ok(s)
+}
+
+/// Width a line of truncated equations is broken at, characters.
+const LINE: usize = 100;
+
+/// An expression's text cut before each `+` or `-` between its top-level
+/// terms (outside parentheses, brackets and braces); the pieces join back
+/// to the text.
+fn top_level_terms(text: &str) -> Vec<String> {
+    let mut terms = Vec::new();
+    let mut depth = 0i32;
+    let mut start = 0;
+    let b = text.as_bytes();
+    for (i, &c) in b.iter().enumerate() {
+        match c {
+            b'(' | b'[' | b'{' => depth += 1,
+            b')' | b']' | b'}' => depth -= 1,
+            b'+' | b'-' if depth == 0 && i > start && i >= 1 && b[i - 1] == b' ' => {
+                terms.push(text[start..i].to_string());
+                start = i;
+            }
+            _ => {}
+        }
+    }
+    terms.push(text[start..].to_string());
+    terms
+}
+
+/// The terms joined into lines of about `width` characters, each further
+/// line begun with `continuation`.
+fn wrap(terms: &[String], width: usize, continuation: &str) -> String {
+    let mut out = String::new();
+    let mut line = 0;
+    for t in terms {
+        if line > 0 && line + t.len() > width {
+            out = out.trim_end().to_string();
+            out += continuation;
+            line = 0;
+        }
+        out += t;
+        line += t.len();
+    }
+    out
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 /// `eom fly`: checks the scenario (exit 2 naming every bad key), flies its
 /// cases with a progress bar, prints the summary table (exit 1 on a
 /// numerical failure, with its time and state).
-pub fn run(scenario: Option<&Path>, out: &Path, quiet: bool) -> Result<(), Fail> {
+pub fn run(scenario: Option<&Path>, out: &Path, quiet: bool, check: bool) -> Result<(), Fail> {
     use eom::flight::error::FlyError;
     use eom::flight::run::fly;
     use eom::flight::summary::table;
@@ -15,6 +15,10 @@ pub fn run(scenario: Option<&Path>, out: &Path, quiet: bool) -> Result<(), Fail>
     let mut names: Vec<String> = sc.cases.iter().map(|c| c.name.clone()).collect();
     for z in sc.sweep.iter().flat_map(|s| s.slosh_damping.iter()) {
         names.extend([format!("calm, ζ = {z:.0e}"), format!("wind, ζ = {z:.0e}")]);
+    }
+    if check {
+        emit(format!("the scenario is valid: {} flights ({})\n", names.len(), names.join("; ")));
+        return Ok(());
     }
     let bar = if quiet {
         indicatif::ProgressBar::hidden()

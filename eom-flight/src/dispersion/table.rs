@@ -235,6 +235,15 @@ pub fn read(path: &Path) -> Result<Table, FlyError> {
     Ok(Table { layout, rows, metadata })
 }
 
+/// Forgets a registered temporary when dropped (renamed or removed by then).
+struct Release<'a>(&'a Path);
+
+impl Drop for Release<'_> {
+    fn drop(&mut self) {
+        eom_runtime::temporaries::release(self.0);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -272,14 +281,5 @@ mod tests {
         write(&path, &layout, &rows, &meta).unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), first);
         let _ = std::fs::remove_dir_all(&dir);
-    }
-}
-
-/// Forgets a registered temporary when dropped (renamed or removed by then).
-struct Release<'a>(&'a Path);
-
-impl Drop for Release<'_> {
-    fn drop(&mut self) {
-        eom_runtime::temporaries::release(self.0);
     }
 }
