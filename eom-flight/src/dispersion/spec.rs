@@ -340,6 +340,10 @@ impl Dispersion {
     }
 }
 
+/// Most options of a choice (a choice among wind profiles, tank fills …):
+/// every option is checked by reading the scenario it gives.
+pub const MAX_CHOICE_OPTIONS: usize = 1000;
+
 /// Problems found, each with its key.
 struct Problems(Vec<ScenarioError>);
 
@@ -365,13 +369,20 @@ pub fn check(sc: &Scenario, ds: &Dispersions) -> Vec<ScenarioError> {
             format!("{:?}", ds.case),
         );
     }
-    let base = match to_value(sc) {
+    let mut base = match to_value(sc) {
         Ok(v) => v,
         Err(e) => {
             p.fail("dispersions".into(), "a scenario that converts to TOML", e);
             return p.0;
         }
     };
+    // The probes read the scenario without its dispersions (a draw never
+    // changes them): each probe then costs one scenario, not one scenario
+    // plus every option of every choice (quadratic in the options, found by
+    // the fuzzer: 10 000 options took 48 s).
+    if let Some(t) = base.as_table_mut() {
+        t.remove("dispersions");
+    }
     for (i, d) in ds.values.iter().enumerate() {
         let before = p.0.len();
         check_one(&mut p, i, d, &ds.values[..i]);
@@ -472,6 +483,9 @@ fn check_one(p: &mut Problems, i: usize, d: &Dispersion, earlier: &[Dispersion])
         match &d.options {
             None => p.fail(k("options"), "a list of options (distribution choice)", "none"),
             Some(o) if o.is_empty() => p.fail(k("options"), "at least one option", "[]"),
+            Some(o) if o.len() > MAX_CHOICE_OPTIONS => {
+                p.fail(k("options"), &format!("at most {MAX_CHOICE_OPTIONS} options"), format!("{} options", o.len()))
+            }
             Some(o) => {
                 if let Some(w) = &d.weights {
                     if w.len() != o.len() {
@@ -565,5 +579,23 @@ mod tests {
         // u = 0: the first option; u → 1: the last of non-zero weight
         assert_eq!(d.draw(&mut Fixed(0)), 0.0);
         assert_eq!(d.draw(&mut Fixed(u64::MAX)), 2.0);
+    }
+
+    /// Found by the fuzzer (issue 12): a choice of 10 000 options took 48 s
+    /// to check (every probe read the scenario with all the options). Past
+    /// the limit it is an error naming the key; at the limit it checks.
+    #[test]
+    fn a_choice_has_at_most_the_option_limit() {
+        let with = |n: usize| {
+            let options: Vec<String> = (0..n).map(|k| format!("{}.0", 850 + k)).collect();
+            crate::PAPER_SCENARIO
+                .replace("options = [850.0, 3000.0, 6000.0, 9000.0]", &format!("options = [{}]", options.join(", ")))
+        };
+        let errors = Scenario::from_toml(&with(MAX_CHOICE_OPTIONS + 1)).err().unwrap_or_default();
+        let text = errors.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("\n");
+        assert!(text.contains(".options`: expected at most 1000 options, found 1001 options"), "{text}");
+        let sc = Scenario::from_toml(&with(MAX_CHOICE_OPTIONS)).unwrap_or_else(|e| panic!("{e:?}"));
+        let n = sc.dispersions.map(|d| d.values.iter().filter_map(|v| v.options.as_ref().map(Vec::len)).max());
+        assert_eq!(n, Some(Some(MAX_CHOICE_OPTIONS)));
     }
 }
