@@ -67,11 +67,10 @@ pub fn io(path: &Path) -> impl FnOnce(std::io::Error) -> FlyError + '_ {
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FlyError> {
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
     let tmp = path.with_file_name(format!(".{name}.tmp"));
-    eom_runtime::temporaries::register(&tmp);
+    let _registered = eom_runtime::temporaries::Guard::new(&tmp);
     let r = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
     if r.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    eom_runtime::temporaries::release(&tmp);
     r.map_err(io(path))
 }

@@ -27,6 +27,25 @@ pub fn release(path: &Path) {
     }
 }
 
+/// A temporary registered while this guard lives: [`register`]ed when
+/// made, [`release`]d when dropped (by then renamed into place or removed).
+#[derive(Debug)]
+pub struct Guard(PathBuf);
+
+impl Guard {
+    /// Registers `path`.
+    pub fn new(path: &Path) -> Guard {
+        register(path);
+        Guard(path.to_path_buf())
+    }
+}
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        release(&self.0);
+    }
+}
+
 /// Removes every registered temporary (files and directories): called when
 /// SIGINT, SIGTERM or SIGHUP stops a command, so that it leaves no
 /// `.NAME.tmp` or `.NAME.partial-PID` behind.

@@ -276,11 +276,6 @@ impl Pool {
         self.limits = limits;
     }
 
-    /// The bounds on the pool's growth.
-    pub fn limits(&self) -> Limits {
-        self.limits
-    }
-
     /// The first fault, if the pool stopped growing (see [`Fault`]).
     pub fn fault(&self) -> Option<Fault> {
         self.fault
@@ -355,34 +350,31 @@ impl Pool {
             return ExprId(0);
         }
         let finite = |c: &Num| !matches!(c, Num::Float(x) if !x.is_finite());
-        let depth = 1 + match &n {
+        // Depth below this node and its operand count (see `Limits::nodes`).
+        let (below, operands) = match &n {
             Node::Num(c) => {
                 if !finite(c) {
                     return self.faulted(Fault::NonFinite);
                 }
-                0
+                (0, 0)
             }
-            Node::Sym(_) => 0,
+            Node::Sym(_) => (0, 0),
             Node::Add(c, ts) => {
                 if !finite(c) || !ts.iter().all(|(c, _)| finite(c)) {
                     return self.faulted(Fault::NonFinite);
                 }
-                ts.iter().map(|(_, t)| self.depth(*t)).max().unwrap_or(0)
+                (ts.iter().map(|(_, t)| self.depth(*t)).max().unwrap_or(0), ts.len())
             }
             Node::Mul(c, fs) => {
                 if !finite(c) || !fs.iter().all(|(_, k)| finite(k)) {
                     return self.faulted(Fault::NonFinite);
                 }
-                fs.iter().map(|(b, _)| self.depth(*b)).max().unwrap_or(0)
+                (fs.iter().map(|(b, _)| self.depth(*b)).max().unwrap_or(0), fs.len())
             }
-            Node::Pow(a, b) | Node::Atan2(a, b) => self.depth(*a).max(self.depth(*b)),
-            Node::Fn(_, a) => self.depth(*a),
+            Node::Pow(a, b) | Node::Atan2(a, b) => (self.depth(*a).max(self.depth(*b)), 0),
+            Node::Fn(_, a) => (self.depth(*a), 0),
         };
-        let entries = 1 + match &n {
-            Node::Add(_, ts) => ts.len(),
-            Node::Mul(_, fs) => fs.len(),
-            _ => 0,
-        };
+        let (depth, entries) = (below + 1, operands + 1);
         if !self.nodes.is_empty() {
             if depth > self.limits.depth {
                 return self.faulted(Fault::Depth(self.limits.depth));

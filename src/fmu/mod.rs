@@ -89,7 +89,7 @@ pub fn write(
         (format!("binaries/{}/{name}.so", version.platform()), &lib),
     ];
     let tmp = out.with_file_name(format!(".{}.tmp", out.file_name().and_then(|s| s.to_str()).unwrap_or("fmu")));
-    eom_runtime::temporaries::register(&tmp);
+    let _registered = eom_runtime::temporaries::Guard::new(&tmp);
     let result = (|| -> Result<(), String> {
         let file = std::fs::File::create(&tmp).map_err(|e| format!("cannot write `{}`: {e}", tmp.display()))?;
         let mut zip = zip::ZipWriter::new(file);
@@ -104,7 +104,6 @@ pub fn write(
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    eom_runtime::temporaries::release(&tmp);
     result.map(|()| ex)
 }
 

@@ -110,8 +110,7 @@ pub fn write(path: &Path, layout: &Layout, rows: &[Row], metadata: &[(String, St
     );
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("table");
     let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    eom_runtime::temporaries::register(&tmp);
-    let _release = Release(&tmp);
+    let _registered = eom_runtime::temporaries::Guard::new(&tmp);
     let file = std::fs::File::create(&tmp).map_err(io(&tmp))?;
     let result = (|| {
         let mut w = SerializedFileWriter::new(file, schema, props).map_err(pq(path))?;
@@ -233,15 +232,6 @@ pub fn read(path: &Path) -> Result<Table, FlyError> {
         rows.push(Row { run, drawn, metrics, status });
     }
     Ok(Table { layout, rows, metadata })
-}
-
-/// Forgets a registered temporary when dropped (renamed or removed by then).
-struct Release<'a>(&'a Path);
-
-impl Drop for Release<'_> {
-    fn drop(&mut self) {
-        eom_runtime::temporaries::release(self.0);
-    }
 }
 
 #[cfg(test)]
