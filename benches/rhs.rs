@@ -1,7 +1,9 @@
 //! Generated right-hand side: evaluate M, f and der(q) with the macro's code
 //! (`eval`, the whole `Dynamics` kept), and also solve M a = f with the
-//! elimination that follows M's sparsity pattern (`eval+solve`, what the
-//! integrators use) or a dense Cholesky (`eval+dense_solve`), ns per call. Parameters and inputs go through `black_box`
+//! generated LDLᵀ factorization over M's sparsity pattern (`eval+solve`,
+//! what the integrators use), the runtime's pattern-following elimination
+//! (`eval+runtime_solve`, what the generated code replaced) or a dense
+//! Cholesky (`eval+dense_solve`), ns per call. Parameters and inputs go through `black_box`
 //! so that nothing is constant-folded.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -37,6 +39,17 @@ mod c8 {
 mod c16 {
     eom::model!(file = "models/chain/chain16.eom");
 }
+// The n-link pendulum on a cart, as compared with PyDy's and CasADi's
+// generated C in issue 13.
+mod k4 {
+    eom::model!(file = "models/chain/cart4.eom");
+}
+mod k8 {
+    eom::model!(file = "models/chain/cart8.eom");
+}
+mod k16 {
+    eom::model!(file = "models/chain/cart16.eom");
+}
 
 fn bench_model<M: Model<NQ, NV>, const NQ: usize, const NV: usize>(
     c: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
@@ -56,8 +69,13 @@ fn bench_model<M: Model<NQ, NV>, const NQ: usize, const NV: usize>(
                 .map(|(_, a)| a[0])
         })
     });
-    // The same with a dense Cholesky, for comparison with the pattern-following
-    // elimination that `accelerations` uses.
+    c.bench_function(format!("{name}/eval+runtime_solve"), |b| {
+        b.iter(|| {
+            let d = M::dynamics(black_box(0.0), black_box(&q), black_box(&w), black_box(&p), &r, black_box(&u));
+            eom::runtime::solve_planned(M::elimination(), &d.mass, &d.forces).map(|a| a[0])
+        })
+    });
+    // The same with a dense Cholesky.
     c.bench_function(format!("{name}/eval+dense_solve"), |b| {
         b.iter(|| {
             let d = M::dynamics(black_box(0.0), black_box(&q), black_box(&w), black_box(&p), &r, black_box(&u));
@@ -236,6 +254,24 @@ fn rhs(c: &mut Criterion) {
         "chain16",
         c16::ChainParameters { m: [1.0; 16], l: [0.5; 16], g: 9.81 },
         c16::ChainInputs {},
+    );
+    bench_model::<k4::Cart, 5, 5>(
+        &mut g,
+        "cart4",
+        k4::CartParameters { m0: 2.0, m: [1.0; 4], l: [0.5; 4], g: 9.81 },
+        k4::CartInputs { F: 1.0 },
+    );
+    bench_model::<k8::Cart, 9, 9>(
+        &mut g,
+        "cart8",
+        k8::CartParameters { m0: 2.0, m: [1.0; 8], l: [0.5; 8], g: 9.81 },
+        k8::CartInputs { F: 1.0 },
+    );
+    bench_model::<k16::Cart, 17, 17>(
+        &mut g,
+        "cart16",
+        k16::CartParameters { m0: 2.0, m: [1.0; 16], l: [0.5; 16], g: 9.81 },
+        k16::CartInputs { F: 1.0 },
     );
     g.finish();
 }

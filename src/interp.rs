@@ -3,7 +3,7 @@
 //! through the same derivation as the macro, so both agree.
 
 use crate::state::{Point, nest, velocity_table};
-use eom_runtime::{Energy, EvalError, SINGULARITY_MARGIN, System, normalize_groups, solve_spd, taylor};
+use eom_runtime::{Energy, EvalError, SINGULARITY_MARGIN, System, groups_drifted, normalize_groups, solve_spd, taylor};
 use eom_symbolic::equations::{Equations, split_outputs};
 use eom_symbolic::error::Errors;
 use eom_symbolic::expr::SymId;
@@ -184,12 +184,19 @@ pub struct InterpSystem<'a> {
 }
 
 impl InterpSystem<'_> {
+    fn groups(&self) -> Vec<&[usize]> {
+        self.interp.eq.norm_groups.iter().map(Vec::as_slice).collect()
+    }
+
     fn values(&self, t: f64, x: &[f64]) -> Vec<f64> {
         let mut v = self.base.clone();
         v[self.time.0 as usize] = t;
         let nq = self.coords.len();
+        // unit-norm groups evaluated normalized (as compiled models are)
+        let mut q = x[..nq].to_vec();
+        normalize_groups(&mut q, &self.groups());
         for (i, s) in self.coords.iter().enumerate() {
-            v[s.0 as usize] = x[i];
+            v[s.0 as usize] = q[i];
         }
         for (i, s) in self.vels.iter().enumerate() {
             v[s.0 as usize] = x[nq + i];
@@ -238,8 +245,12 @@ impl System for InterpSystem<'_> {
     fn margin(&self, t: f64, x: &[f64]) -> Result<f64, EvalError> {
         Ok(self.interp.evaluate(&self.values(t, x)).margin)
     }
+    /// Past [`eom_runtime::DRIFT`] only, as for compiled models.
     fn project(&self, x: &mut [f64]) -> bool {
-        let groups: Vec<&[usize]> = self.interp.eq.norm_groups.iter().map(Vec::as_slice).collect();
-        normalize_groups(x, &groups)
+        let groups = self.groups();
+        groups_drifted(x, &groups) && normalize_groups(x, &groups)
+    }
+    fn output_state(&self, x: &mut [f64]) {
+        normalize_groups(x, &self.groups());
     }
 }

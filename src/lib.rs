@@ -28,7 +28,7 @@ pub use eom_symbolic as symbolic;
 /// Paths that generated code uses; not part of the public API.
 #[doc(hidden)]
 pub mod __private {
-    pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model};
+    pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, solve_planned};
     pub use nalgebra;
     pub use serde;
 }

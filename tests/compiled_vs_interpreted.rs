@@ -1,5 +1,6 @@
 //! The macro's generated code and the interpreter give the same equations
-//! at random states, for every example model.
+//! at random states, for every example model; and the generated
+//! factorization solves like an LU (common::generated_solve_matches_lu).
 
 mod common;
 use common::*;
@@ -13,9 +14,22 @@ eom::model!(file = "models/chain/chain8.eom");
 eom::model!(file = "models/examples/rigid_body.eom");
 eom::model!(file = "models/examples/rigid_body_quat.eom");
 eom::model!(file = "models/bodies/planar_pendulum.eom");
+mod cart4 {
+    eom::model!(file = "models/chain/cart4.eom");
+}
+mod cart16 {
+    eom::model!(file = "models/chain/cart16.eom");
+}
 
 fn check<M: Model<NQ, NV>, const NQ: usize, const NV: usize>(file: &str, seed: u64) {
     compiled_matches_interpreter::<M, NQ, NV>(file, seed, 25, 1e-13);
+    generated_solve_matches_lu::<M, NQ, NV>(seed, 20);
+}
+
+#[test]
+fn pendulums_on_a_cart() {
+    check::<cart4::Cart, 5, 5>("models/chain/cart4.eom", 19);
+    check::<cart16::Cart, 17, 17>("models/chain/cart16.eom", 20);
 }
 
 #[test]

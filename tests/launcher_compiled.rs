@@ -33,6 +33,13 @@ fn compiled_launchers_equal_the_interpreter() {
     compiled_matches_interpreter::<Launcher3x4, 37, 36>("tests/models/launcher_3x4.eom", 80, 5, 1e-12);
 }
 
+#[test]
+fn the_generated_factorization_solves_like_lu() {
+    generated_solve_matches_lu::<Launcher, 23, 22>(81, 40);
+    generated_solve_matches_lu::<Launcher1x1, 11, 10>(82, 20);
+    generated_solve_matches_lu::<Launcher3x4, 37, 36>(83, 40);
+}
+
 /// The 2×3×2 launcher with rigid mass `m` (kg) and pitch and yaw inertia
 /// `iyy` (kg m²), the slosh modes of the reference notes' tanks and two
 /// bending modes per plane, for the vertical lift-off tests.

@@ -173,3 +173,66 @@ fn quaternion_norm_stays_unit_over_a_long_run() {
     let c = dcm_quat(&last[3..7]);
     assert!((c * c.transpose() - Matrix3::identity()).norm() < 1e-14);
 }
+
+/// The compiled model as it was projected before: back to unit norm after
+/// every step, which restarts Dormand–Prince each time.
+struct ProjectEveryStep<S>(S);
+
+impl<S: System> System for ProjectEveryStep<S> {
+    fn nq(&self) -> usize {
+        self.0.nq()
+    }
+    fn nv(&self) -> usize {
+        self.0.nv()
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.0.state_names()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
+        self.0.rhs(t, x, dx)
+    }
+    fn energy(&self, t: f64, x: &[f64]) -> Result<eom::Energy, EvalError> {
+        self.0.energy(t, x)
+    }
+    fn project(&self, x: &mut [f64]) -> bool {
+        eom::runtime::normalize_groups(x, <RigidBodyQuat as eom::Model<7, 6>>::NORM_GROUPS)
+    }
+}
+
+#[test]
+fn projection_past_a_drift_threshold_keeps_the_motion_and_saves_the_restarts() {
+    // An asymmetric tumble with products of inertia, 60 s (about ten turns).
+    let lazy = quat_body(1.0, 1.6, 2.2, 0.15);
+    let eager = ProjectEveryStep(quat_body(1.0, 1.6, 2.2, 0.15));
+    let q0 = quat_of_euler(0.3, -0.4, 1.1);
+    let x0 = [0.0, 0.0, 0.0, q0[0], q0[1], q0[2], q0[3], 0.0, 0.0, 0.0, 0.2, 0.1, 1.0];
+    let opts = Options { method: Method::dopri5(1e-10), output_step: Some(0.5), ..Options::default() };
+    let mut outs = Vec::new();
+    let mut stats = Vec::new();
+    for sys in [&lazy as &dyn System, &eager] {
+        let mut out = Vec::new();
+        let st = integrate(sys, 0.0, &x0, 60.0, &opts, &mut |t, x| {
+            out.push((t, x.to_vec()));
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+        outs.push(out);
+        stats.push(st);
+    }
+    let (l, e) = (stats[0], stats[1]);
+    eprintln!("projected past the drift threshold: {l:?}\nprojected after every step: {e:?}");
+    // the old way restarted after every step whose rounding left the norm
+    // off 1 (about half of them); the new one not once (its drift stays far
+    // below the threshold at this tolerance)
+    assert!(e.restarts * 4 > e.accepted, "{e:?}");
+    assert_eq!(l.restarts, 0, "{l:?}");
+    assert!(l.rhs_evals * 10 < e.rhs_evals * 9, "lazy {l:?} vs every step {e:?}");
+    // the same motion: attitude and rates within the integration error
+    assert_eq!(outs[0].len(), outs[1].len());
+    for ((t, a), (_, b)) in outs[0].iter().zip(&outs[1]) {
+        let diff = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        assert!(diff < 1e-7, "t = {t}: trajectories differ by {diff:e}");
+        let norm = (a[3] * a[3] + a[4] * a[4] + a[5] * a[5] + a[6] * a[6]).sqrt();
+        assert!((norm - 1.0).abs() < 1e-15, "t = {t}: output quaternion norm {norm}");
+    }
+}

@@ -47,7 +47,7 @@ pub mod vehicle;
 /// Paths that generated code uses; not part of the public API.
 #[doc(hidden)]
 pub mod __private {
-    pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model};
+    pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, solve_planned};
     pub use nalgebra;
     pub use serde;
 }

@@ -435,7 +435,7 @@ impl Flight {
     /// `M a = f` with the locked velocities held at zero acceleration: their
     /// rows and columns are replaced by those of the identity and their
     /// forces by zero, so that the free accelerations solve `M_ff a_f = f_f`
-    /// exactly (the constrained motion), with the model's own elimination.
+    /// exactly (the constrained motion), with the model's generated factorization.
     pub fn solve(&self, m: &SMatrix<f64, NV, NV>, f: &SVector<f64, NV>) -> Result<SVector<f64, NV>, EvalError> {
         let (mut m, mut f) = (*m, *f);
         for (i, &l) in self.locked.iter().enumerate() {
@@ -446,10 +446,7 @@ impl Flight {
                 f[i] = 0.0;
             }
         }
-        match Launcher::elimination() {
-            Some(plan) => plan.solve(&m, &f),
-            None => eom_runtime::solve_spd(m, &f),
-        }
+        Launcher::solve_mass(&m, &f)
     }
 }
 
@@ -477,13 +474,14 @@ impl System for Flight {
     fn energy(&self, _t: f64, _x: &[f64]) -> Result<Energy, EvalError> {
         Ok(Energy::default())
     }
-    /// Renormalizes the quaternion once its norm has drifted by 1e-6 (the
+    /// Renormalizes the quaternion once its norm has drifted past
+    /// `eom_runtime::DRIFT` (the
     /// equations are evaluated on the unit quaternion anyway; a projection
     /// restarts the integrator, which loses its step-size history), and
     /// keeps locked coordinates at zero.
     fn project(&self, x: &mut [f64]) -> bool {
-        let n2 = x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6];
-        let mut changed = (n2 - 1.0).abs() > 2e-6 && eom_runtime::normalize_groups(x, Launcher::NORM_GROUPS);
+        let groups = Launcher::NORM_GROUPS;
+        let mut changed = eom_runtime::groups_drifted(x, groups) && eom_runtime::normalize_groups(x, groups);
         for (i, l) in self.locked.iter().enumerate() {
             if *l {
                 // a locked velocity and its coordinate stay at zero

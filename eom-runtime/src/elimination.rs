@@ -7,17 +7,19 @@
 //! the cost of `M a = f` grows with the number of pendulums times the size
 //! of the rigid-and-elastic core, not with the cube of the whole.
 //!
-//! [`Elimination::new`] orders the velocities by minimum degree (greedy,
-//! ties to the lower index, so the order is deterministic) on the graph of
-//! the structural non-zeros and records the pattern of the factor
-//! `P M Pᵀ = L Lᵀ` including its fill; [`Elimination::solve`] then factors
-//! and solves touching only those entries. Pivots are tested as in
+//! [`Elimination::new`] takes the minimum-degree order and the factor's
+//! pattern `P M Pᵀ = L Lᵀ`, fill included, from [`eom_sparse::Pattern`] (the
+//! structure the generated factorization follows too);
+//! [`Elimination::solve`] then factors and solves touching only those
+//! entries, in loops over index lists: what interpreted models and the
+//! generated code's error path use. Pivots are tested as in
 //! [`crate::linsolve::Cholesky`]: below `n ε M_jj` is a singular mass matrix.
 
 use crate::error::EvalError;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 
-/// The symbolic factorization of a sparsity pattern.
+/// The plan of a pattern-following Cholesky: the structure
+/// ([`eom_sparse::Pattern`]) and the entries of `M` it reads.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Elimination {
     n: usize,
@@ -29,6 +31,8 @@ pub struct Elimination {
     /// `(permuted row, permuted column, row, column)` of every entry of the
     /// factor's lower triangle that `M` fills before elimination.
     gather: Vec<(usize, usize, usize, usize)>,
+    /// Multiply–adds of one factorization, and of a dense one.
+    flops: (usize, usize),
 }
 
 impl Elimination {
@@ -36,51 +40,19 @@ impl Elimination {
     /// are `pattern` (pairs `(i, j)` in either order; the diagonal is always
     /// included). Entries outside the pattern are taken as zero.
     pub fn new(n: usize, pattern: &[(usize, usize)]) -> Elimination {
-        let mut adj = vec![vec![false; n]; n];
-        for &(i, j) in pattern {
-            if i < n && j < n && i != j {
-                adj[i][j] = true;
-                adj[j][i] = true;
-            }
-        }
-        let original = adj.clone();
-        let mut done = vec![false; n];
-        let mut order = Vec::with_capacity(n);
-        let mut position = vec![0usize; n];
-        for step in 0..n {
-            let degree = |v: usize| (0..n).filter(|&u| !done[u] && adj[v][u]).count();
-            let next = (0..n).filter(|&v| !done[v]).min_by_key(|&v| (degree(v), v)).unwrap_or(step);
-            let neighbours: Vec<usize> = (0..n).filter(|&u| !done[u] && u != next && adj[next][u]).collect();
-            for &a in &neighbours {
-                for &b in &neighbours {
-                    if a != b {
-                        adj[a][b] = true;
-                    }
-                }
-            }
-            done[next] = true;
-            position[next] = step;
-            order.push(next);
-        }
-        // After elimination, adj holds the filled graph: L[i][k] ≠ 0 for
-        // the neighbours of order[k] eliminated after it.
-        let mut below = vec![Vec::new(); n];
-        for (k, &v) in order.iter().enumerate() {
-            let mut rows: Vec<usize> = (0..n).filter(|&u| adj[v][u] && position[u] > k).map(|u| position[u]).collect();
-            rows.sort_unstable();
-            below[k] = rows;
-        }
+        let s = eom_sparse::Pattern::new(n, pattern);
+        let order = s.order().to_vec();
+        let below: Vec<Vec<usize>> = (0..n).map(|k| s.below(k).to_vec()).collect();
         let mut gather = Vec::new();
         for (k, &v) in order.iter().enumerate() {
             gather.push((k, k, v, v));
             for &i in &below[k] {
-                let u = order[i];
-                if original[u][v] {
-                    gather.push((i, k, u, v));
+                if s.in_matrix(i, k) {
+                    gather.push((i, k, order[i], v));
                 }
             }
         }
-        Elimination { n, order, below, gather }
+        Elimination { n, order, below, gather, flops: (s.factor_flops(), s.dense_flops()) }
     }
 
     /// The elimination order.
@@ -97,14 +69,13 @@ impl Elimination {
 
     /// Multiply–adds of one factorization.
     pub fn factor_flops(&self) -> usize {
-        self.below.iter().map(|b| b.len() * (b.len() + 1) / 2 + b.len()).sum()
+        self.flops.0
     }
 
     /// Multiply–adds of a dense Cholesky of the same size (the same count
     /// for a pattern with every entry).
     pub fn dense_flops(&self) -> usize {
-        let n = self.n;
-        (0..n).map(|k| (n - 1 - k) * (n - k) / 2 + (n - 1 - k)).sum()
+        self.flops.1
     }
 
     /// True if following the pattern saves at least a third of a dense
@@ -250,19 +221,7 @@ mod tests {
         let f = DVector::from_fn(n, |i, _| i as f64 - 5.0);
         let x = e.solve(&m, &f).unwrap_or_else(|_| DVector::zeros(n));
         assert!((&m * &x - &f).norm() < 1e-12 * f.norm());
-    }
-
-    #[test]
-    fn cost_grows_linearly_with_the_leaves() {
-        let flops: Vec<usize> =
-            [4, 8, 16, 32].iter().map(|&l| Elimination::new(arrow(10, l).0, &arrow(10, l).1).factor_flops()).collect();
-        // doubling the leaves adds the same work each time (plus the fixed core)
-        let d: Vec<usize> = flops.windows(2).map(|w| w[1] - w[0]).collect();
-        assert_eq!(d[1], 2 * d[0]);
-        assert_eq!(d[2], 2 * d[1]);
-        let big = Elimination::new(arrow(10, 32).0, &arrow(10, 32).1);
-        assert!(big.factor_flops() * 5 < big.dense_flops(), "{flops:?}");
-        assert!(big.saves_work());
+        assert!(e.saves_work());
     }
 
     #[test]

@@ -30,6 +30,9 @@ pub use elimination::Elimination;
 pub use error::{EvalError, SimError, SimErrorKind};
 pub use integrate::{Method, Options, Stats, integrate};
 pub use linsolve::{Cholesky, solve_spd};
-pub use model::{Compiled, Dynamics, Energy, JacobianTerms, Model, SINGULARITY_MARGIN, normalize_groups, taylor};
+pub use model::{
+    Compiled, DRIFT, Dynamics, Energy, JacobianTerms, Model, SINGULARITY_MARGIN, groups_drifted, normalize_groups,
+    solve_planned, taylor,
+};
 pub use record::CsvRecorder;
 pub use system::System;

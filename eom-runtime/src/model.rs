@@ -134,12 +134,47 @@ pub trait Model<const NQ: usize, const NV: usize> {
         if d.margin.is_nan() || d.margin.abs() < SINGULARITY_MARGIN {
             return Err(EvalError::KinematicSingularity { margin: d.margin });
         }
-        let a = match Self::elimination() {
-            Some(plan) => plan.solve(&d.mass, &d.forces)?,
-            None => solve_spd(d.mass, &d.forces)?,
-        };
+        let a = Self::solve_mass(&d.mass, &d.forces)?;
         Ok((d.rates, a))
     }
+
+    /// Solves `M a = f` for the symmetric positive definite mass matrix
+    /// (entries outside [`Model::MASS_PATTERN`] are not read). Generated
+    /// models override it with their straight-line LDLᵀ factorization over
+    /// the pattern; the default, and the generated code's path for every
+    /// failure, is [`solve_planned`] with [`Model::elimination`], so the
+    /// errors are the same: [`EvalError::NonFinite`] for a non-finite entry,
+    /// [`EvalError::SingularMassMatrix`] for a pivot below `n ε M_jj`.
+    fn solve_mass(mass: &SMatrix<f64, NV, NV>, forces: &SVector<f64, NV>) -> Result<SVector<f64, NV>, EvalError> {
+        solve_planned(Self::elimination(), mass, forces)
+    }
+}
+
+/// `M a = f` by the pattern-following elimination `plan`, or a dense
+/// Cholesky when there is none.
+pub fn solve_planned<const NV: usize>(
+    plan: Option<&Elimination>,
+    mass: &SMatrix<f64, NV, NV>,
+    forces: &SVector<f64, NV>,
+) -> Result<SVector<f64, NV>, EvalError> {
+    match plan {
+        Some(plan) => plan.solve(mass, forces),
+        None => solve_spd(*mass, forces),
+    }
+}
+
+/// How far the squared norm of a unit-norm group (a quaternion) may drift
+/// from 1 before [`Compiled`] projects the state back: `|‖e‖² − 1| > DRIFT`.
+/// The equations are evaluated on the normalized group whatever the drift,
+/// so the drift does not enter the motion; the projection only keeps it
+/// bounded, and each one restarts the integrator (Dormand–Prince 5(4) at
+/// its usual tolerances drifts by about 1e-9 a step, so this is seldom).
+pub const DRIFT: f64 = 2e-6;
+
+/// True if a group of `x` has drifted from unit norm by more than
+/// [`DRIFT`] (squared norm).
+pub fn groups_drifted(x: &[f64], groups: &[&[usize]]) -> bool {
+    groups.iter().any(|g| (g.iter().map(|&i| x[i] * x[i]).sum::<f64>() - 1.0).abs() > DRIFT)
 }
 
 /// Scales each group of `x` to unit norm; true if anything changed.
@@ -183,7 +218,8 @@ type Args<M, const NQ: usize, const NV: usize> = (
 );
 
 /// A compiled model with its parameters and a *drive* callback, as a
-/// [`System`]. At every evaluation the callback receives the time and the
+/// [`System`]. Unit-norm groups (quaternions) are evaluated normalized, and
+/// the state is projected back to unit norm only past [`DRIFT`]. At every evaluation the callback receives the time and the
 /// state and may set the inputs and the current values and rates of the
 /// time-varying parameters (starting from the constant parameters given
 /// here, default rates and default inputs).
@@ -213,7 +249,8 @@ where
         let mut r = M::Rates::default();
         let mut u = M::Inputs::default();
         (self.drive)(t, x, &mut p, &mut r, &mut u).map_err(EvalError::Callback)?;
-        let q = SVector::<f64, NQ>::from_column_slice(&x[..NQ]);
+        let mut q = SVector::<f64, NQ>::from_column_slice(&x[..NQ]);
+        normalize_groups(q.as_mut_slice(), M::NORM_GROUPS);
         let w = SVector::<f64, NV>::from_column_slice(&x[NQ..NQ + NV]);
         Ok((q, w, p, r, u))
     }
@@ -246,8 +283,13 @@ where
         let (q, w, p, r, u) = self.point(t, x)?;
         Ok(M::energy(t, &q, &w, &p, &r, &u))
     }
+    /// Renormalizes the unit-norm groups once they have drifted by more
+    /// than [`DRIFT`] (the equations see them normalized anyway).
     fn project(&self, x: &mut [f64]) -> bool {
-        normalize_groups(x, M::NORM_GROUPS)
+        groups_drifted(x, M::NORM_GROUPS) && normalize_groups(x, M::NORM_GROUPS)
+    }
+    fn output_state(&self, x: &mut [f64]) {
+        normalize_groups(x, M::NORM_GROUPS);
     }
     fn margin(&self, t: f64, x: &[f64]) -> Result<f64, EvalError> {
         let (q, _, p, r, _) = self.point(t, x)?;

@@ -21,6 +21,12 @@ pub trait System {
     fn project(&self, _x: &mut [f64]) -> bool {
         false
     }
+    /// Prepares a state for output: the state the equations see (unit
+    /// quaternions exactly normalized, where [`System::project`] may let
+    /// them drift a little between projections). Default: `project`.
+    fn output_state(&self, x: &mut [f64]) {
+        self.project(x);
+    }
     /// The kinematic singularity measure at `(t, x)` (signed; `+∞` when the
     /// kinematics have no singular states). Integrators stop when its
     /// magnitude falls below [`crate::SINGULARITY_MARGIN`] or its sign

@@ -204,9 +204,17 @@ pub fn generate(eq: &Equations) -> TokenStream {
     }
     // Structural non-zeros of M's lower triangle, for the elimination that
     // follows them (eom_runtime::Elimination).
-    let pattern =
-        (0..nv).flat_map(|i| (0..=i).map(move |j| (i, j))).filter(|&(i, j)| !m.pool.is_zero(eq.mass[i * nv + j]));
-    let pattern: Vec<TokenStream> = pattern.map(|(i, j)| quote!((#i, #j))).collect();
+    let pairs: Vec<(usize, usize)> = (0..nv)
+        .flat_map(|i| (0..=i).map(move |j| (i, j)))
+        .filter(|&(i, j)| !m.pool.is_zero(eq.mass[i * nv + j]))
+        .collect();
+    let pattern: Vec<TokenStream> = pairs.iter().map(|(i, j)| quote!((#i, #j))).collect();
+    let pr = quote!(::eom::__private);
+    let solve = crate::factor::solve_body(
+        nv,
+        &pairs,
+        quote!(#pr::solve_planned(<Self as #pr::Model<#nq, #nv>>::elimination(), mass, forces)),
+    );
     let f_vals = (0..nv).map(|i| &outs[nv * nv + i]);
     let q_vals = (0..nq).map(|i| &outs[nv * nv + nv + i]);
     let margin_of = |vals: Vec<&TokenStream>| -> TokenStream {
@@ -237,7 +245,6 @@ pub fn generate(eq: &Equations) -> TokenStream {
         "The `{}` model: {} coordinates, {} velocities. Derived equations: {} distinct nodes, {} operations after CSE.",
         m.name, nq, nv, counts.equations.dag, counts.cse_ops
     );
-    let pr = quote!(::eom::__private);
     quote! {
         #ps
         #rs
@@ -286,6 +293,16 @@ pub fn generate(eq: &Equations) -> TokenStream {
                 let forces = #pr::nalgebra::SVector::<f64, #nv>::from([#(#f_vals),*]);
                 let rates = #pr::nalgebra::SVector::<f64, #nq>::from([#(#q_vals),*]);
                 #pr::Dynamics { mass, forces, rates, margin: #margin }
+            }
+            /// `M a = f` by the LDLᵀ factorization over `MASS_PATTERN`,
+            /// written out at derivation time (`eom_symbolic::factor`).
+            #[allow(unused_variables, unused_mut, clippy::all)]
+            #[inline]
+            fn solve_mass(
+                mass: &#pr::nalgebra::SMatrix<f64, #nv, #nv>,
+                forces: &#pr::nalgebra::SVector<f64, #nv>,
+            ) -> ::core::result::Result<#pr::nalgebra::SVector<f64, #nv>, #pr::EvalError> {
+                #solve
             }
             #[allow(unused_variables, clippy::all)]
             fn kinematic_margin(t: f64, q: &#pr::nalgebra::SVector<f64, #nq>, p: &#pn, r: &#rn) -> f64 {

@@ -18,6 +18,7 @@ pub mod diff;
 pub mod equations;
 pub mod error;
 pub mod expr;
+pub mod factor;
 pub mod hamel;
 pub mod lagrange;
 pub mod lex;

@@ -3,7 +3,9 @@
 //!
 //! * `examples/`: the example models of the model-language specification,
 //!   byte-identical copies;
-//! * `chain/`: planar n-link chains, the derivation benchmark;
+//! * `chain/`: planar n-link chains, the derivation benchmark, and the
+//!   n-link pendulum on a cart (`cartN`), the evaluation benchmark compared
+//!   with PyDy and CasADi;
 //! * `states/`: state files for `eom eval` / `eom simulate`;
 //! * [`tank`]: the equivalent pendulum model of a cylindrical tank (Eq. 1).
 //! * [`vehicle`]: mass properties of a launcher of cylinders with draining
@@ -33,6 +35,9 @@ pub const MODELS: &[ModelFile] = &[
     ModelFile { name: "chain/chain4", source: include_str!("../chain/chain4.eom") },
     ModelFile { name: "chain/chain8", source: include_str!("../chain/chain8.eom") },
     ModelFile { name: "chain/chain16", source: include_str!("../chain/chain16.eom") },
+    ModelFile { name: "chain/cart4", source: include_str!("../chain/cart4.eom") },
+    ModelFile { name: "chain/cart8", source: include_str!("../chain/cart8.eom") },
+    ModelFile { name: "chain/cart16", source: include_str!("../chain/cart16.eom") },
 ];
 
 /// The bundled model of this name (`examples/cart_pole`), if any.

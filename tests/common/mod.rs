@@ -199,6 +199,23 @@ pub fn compiled_matches_interpreter<M: eom::Model<NQ, NV>, const NQ: usize, cons
         close(ec.dissipation, ev.energy.dissipation, tol, "D");
         close(d.margin, ev.margin, tol, "kinematic singularity measure");
         close(M::kinematic_margin(pt.t, &q, &p, &r), ev.margin, tol, "kinematic_margin");
+        // The generated factorization against the dense Cholesky of the
+        // interpreter's M and f (random parameters can make M indefinite, an
+        // inertia with a large product term: then both fail alike). The two
+        // M agree to `tol`; the solutions to `tol` times M's condition
+        // number, bounded here by 1e3 (the random parameters are within a
+        // factor 4 of each other).
+        let generated = M::accelerations(pt.t, &q, &w, &p, &r, &u).map(|(_, a)| a);
+        match eom::runtime::solve_spd(ev.mass.clone(), &ev.forces) {
+            Ok(dense) => {
+                let a = generated.unwrap_or_else(|e| panic!("{file}: {e}"));
+                let scale = dense.norm().max(1.0);
+                for i in 0..NV {
+                    close(a[i] / scale, dense[i] / scale, 1e3 * tol, &format!("{file} der(w)[{i}]"));
+                }
+            }
+            Err(e) => assert_eq!(generated.err(), Some(e), "{file}: the dense solve failed"),
+        }
     }
 }
 
@@ -225,4 +242,82 @@ pub fn full_equations(eq: &mut eom_symbolic::equations::Equations) -> Vec<eom_sy
             p.sub(ma, eq.forces[r])
         })
         .collect()
+}
+
+/// The generated factorization of model `M` (`M::solve_mass`, LDLᵀ written
+/// out over `M::MASS_PATTERN`) on `trials` random symmetric positive
+/// definite matrices with exactly that pattern (entries of magnitudes from
+/// 10⁻³ to 10³, so the pivots span six decades, and positive definite by
+/// strict diagonal dominance): the solution against nalgebra's LU with
+/// partial pivoting (an independent method) to 1e-10 relative; NaN put in
+/// every entry outside the pattern changes nothing (they are never read);
+/// and the failures give the runtime solve's errors: a zeroed velocity
+/// (singular), a negative pivot (indefinite), NaN in `M` or `f`.
+pub fn generated_solve_matches_lu<M: eom::Model<NQ, NV>, const NQ: usize, const NV: usize>(seed: u64, trials: usize) {
+    use eom::runtime::{EvalError, solve_planned};
+    use nalgebra::{SMatrix, SVector};
+    let pattern = M::MASS_PATTERN.unwrap_or_else(|| panic!("{}: no mass pattern", M::NAME));
+    let mut rng = Rng::new(seed);
+    let mut inside = SMatrix::<bool, NV, NV>::from_element(false);
+    for &(i, j) in pattern {
+        inside[(i, j)] = true;
+        inside[(j, i)] = true;
+    }
+    for trial in 0..trials {
+        let mut m = SMatrix::<f64, NV, NV>::zeros();
+        let scale: Vec<f64> = (0..NV).map(|_| 10f64.powf(rng.range(-1.5, 1.5))).collect();
+        for &(i, j) in pattern {
+            if i != j {
+                let v = rng.range(-1.0, 1.0) * scale[i] * scale[j];
+                m[(i, j)] = v;
+                m[(j, i)] = v;
+            }
+        }
+        for i in 0..NV {
+            let off: f64 = (0..NV).filter(|&j| j != i).map(|j| m[(i, j)].abs() / scale[j]).sum::<f64>();
+            m[(i, i)] = (off + rng.range(0.1, 1.0)) * scale[i];
+        }
+        let f = SVector::<f64, NV>::from_fn(|_, _| rng.range(-1.0, 1.0));
+        let what = format!("{} trial {trial}", M::NAME);
+        let ours = M::solve_mass(&m, &f).unwrap_or_else(|e| panic!("{what}: {e}"));
+        let lu = nalgebra::DMatrix::from_column_slice(NV, NV, m.as_slice())
+            .lu()
+            .solve(&nalgebra::DVector::from_column_slice(f.as_slice()))
+            .unwrap_or_else(|| panic!("{what}: LU failed"));
+        let err = (nalgebra::DVector::from_column_slice(ours.as_slice()) - &lu).norm() / lu.norm();
+        assert!(err < 1e-10, "{what}: relative difference {err:e} from LU");
+        let mut poisoned = m;
+        for i in 0..NV {
+            for j in 0..NV {
+                if !inside[(i, j)] && i != j {
+                    poisoned[(i, j)] = f64::NAN;
+                }
+            }
+        }
+        assert_eq!(M::solve_mass(&poisoned, &f), Ok(ours), "{what}: an entry outside the pattern was read");
+        // failures: the runtime's errors, for the same inputs
+        let v = trial % NV;
+        let mut singular = m;
+        for k in 0..NV {
+            singular[(v, k)] = 0.0;
+            singular[(k, v)] = 0.0;
+        }
+        let mut indefinite = m;
+        indefinite[(v, v)] = -m[(v, v)];
+        let mut nan_m = m;
+        let &(a, b) = &pattern[trial % pattern.len()];
+        nan_m[(a, b)] = f64::NAN;
+        nan_m[(b, a)] = f64::NAN;
+        let mut nan_f = f;
+        nan_f[v] = f64::NAN;
+        for (case, mm, ff, expected) in [
+            ("singular", singular, f, EvalError::SingularMassMatrix),
+            ("indefinite", indefinite, f, EvalError::SingularMassMatrix),
+            ("NaN in M", nan_m, f, EvalError::NonFinite { what: "mass matrix".into() }),
+            ("NaN in f", m, nan_f, EvalError::NonFinite { what: "force vector".into() }),
+        ] {
+            assert_eq!(M::solve_mass(&mm, &ff), Err(expected.clone()), "{what}: {case}");
+            assert_eq!(solve_planned(M::elimination(), &mm, &ff), Err(expected), "{what}: {case} (runtime)");
+        }
+    }
 }

@@ -11,7 +11,8 @@
 //!   a non-finite state, a step-size collapse or a step limit stops the run
 //!   with a [`SimError`] that gives the time and the state;
 //! * [`System::project`] is applied after every accepted step (unit
-//!   quaternions).
+//!   quaternions; a compiled model projects only once the norm has drifted,
+//!   see [`crate::model::DRIFT`]), and the restarts it causes are counted.
 
 mod ode;
 mod sampler;
@@ -96,6 +97,10 @@ pub struct Stats {
     pub rejected: usize,
     /// Outputs handed to the sink.
     pub outputs: usize,
+    /// Projections that changed the state after a step ([`System::project`]):
+    /// each restarts the solver (a new first step, the step-size history
+    /// lost).
+    pub restarts: usize,
 }
 
 /// Integrates `sys` from `(t0, x0)` to `tf`, handing outputs `(t, x)` to
@@ -169,7 +174,7 @@ pub fn integrate(
             problem.method(m).solout(&mut sampler).solve()
         }
     };
-    let outputs = sampler.outputs;
+    let (outputs, restarts) = (sampler.outputs, sampler.restarts);
     let sampler_error = sampler.error.take();
     // A failure of the equations takes precedence: it is the cause.
     if let Some((t, x, e)) = ode.take_error() {
@@ -183,7 +188,13 @@ pub fn integrate(
             if let Status::Error(e) = &sol.status {
                 return Err(crate_error(e.clone(), &names));
             }
-            Ok(Stats { rhs_evals: ode.evals(), accepted: sol.steps.accepted, rejected: sol.steps.rejected, outputs })
+            Ok(Stats {
+                rhs_evals: ode.evals(),
+                accepted: sol.steps.accepted,
+                rejected: sol.steps.rejected,
+                outputs,
+                restarts,
+            })
         }
         Err(e) => Err(crate_error(e, &names)),
     }

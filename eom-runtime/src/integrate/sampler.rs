@@ -17,6 +17,7 @@ pub(crate) struct Sampler<'a, 'b> {
     next: u64,
     sink: &'b mut super::Sink<'b>,
     pub(crate) outputs: usize,
+    pub(crate) restarts: usize,
     pub(crate) error: Option<(SimErrorKind, f64, Vec<f64>)>,
     started: bool,
     done: bool,
@@ -41,6 +42,7 @@ impl<'a, 'b> Sampler<'a, 'b> {
             next: 0,
             sink,
             outputs: 0,
+            restarts: 0,
             error: None,
             started: false,
             done: false,
@@ -49,9 +51,10 @@ impl<'a, 'b> Sampler<'a, 'b> {
     }
 
     fn emit(&mut self, t: f64, y: &[f64]) -> bool {
-        // Outputs are projected too (dense-output samples between steps).
+        // Outputs as the equations see them (dense-output samples between
+        // steps, unit quaternions normalized).
         let mut y = y.to_vec();
-        self.sys.project(&mut y);
+        self.sys.output_state(&mut y);
         let y = y.as_slice();
         match (self.sink)(t, y) {
             Ok(()) => {
@@ -155,6 +158,7 @@ impl Solout<f64, DVector<f64>> for &mut Sampler<'_, '_> {
         // must fit in what is left (the outputs are projected anyway).
         let mut y = y_curr.as_slice().to_vec();
         if self.tf - t_curr > 2.0 * (t_curr - t_prev) && self.sys.project(&mut y) {
+            self.restarts += 1;
             return ControlFlag::ModifyState(t_curr, DVector::from_vec(y));
         }
         ControlFlag::Continue
