@@ -12,6 +12,10 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
+/// The macro's expansion as it was measured before the Jacobians became an
+/// option: with them (what `eom::model!(file = ..., linearize)` does).
+const LINEARIZE: eom_symbolic::codegen::Options = eom_symbolic::codegen::Options { linearize: true };
+
 const MODELS: [&str; 15] = [
     "models/examples/rigid_body.eom",
     "models/examples/rigid_body_quat.eom",
@@ -38,7 +42,7 @@ fn derive(c: &mut Criterion) {
         let name = path.rsplit('/').next().unwrap_or(path).trim_end_matches(".eom");
         if let Ok(eq) = eom_symbolic::equations::derive_text(&src) {
             let k = eq.counts();
-            let code = eom_symbolic::codegen::generate(&eq).to_string().len();
+            let code = eom_symbolic::codegen::generate(&eq, LINEARIZE).to_string().len();
             println!(
                 "counts {name}: energies tree {} dag {}; equations tree {} dag {}; cse ops {}; generated {} bytes",
                 k.energies.tree, k.energies.dag, k.equations.tree, k.equations.dag, k.cse_ops, code
@@ -48,7 +52,7 @@ fn derive(c: &mut Criterion) {
             b.iter(|| eom_symbolic::equations::derive_text(black_box(&src)).map(|e| e.nv()))
         });
         g.bench_function(format!("codegen/{name}"), |b| {
-            b.iter(|| eom_symbolic::codegen::expand_text(black_box(&src)).map(|t| t.is_empty()))
+            b.iter(|| eom_symbolic::codegen::expand_text(black_box(&src), LINEARIZE).map(|t| t.is_empty()))
         });
     }
     g.finish();

@@ -17,9 +17,9 @@ mod m {
     eom::model!(file = "models/examples/slosh_cart.eom");
 }
 mod b {
-    eom::model!(file = "models/examples/rigid_body.eom");
+    eom::model!(file = "models/examples/rigid_body.eom", linearize);
     eom::model!(file = "models/examples/rigid_body_quat.eom");
-    eom::model!(file = "models/bodies/planar_pendulum.eom");
+    eom::model!(file = "models/bodies/planar_pendulum.eom", linearize);
 }
 mod l {
     eom::model!(file = "models/launcher.eom");

@@ -86,8 +86,8 @@ fn interpreted_jacobians_match_finite_differences() {
     }
 }
 
-eom::model!(file = "models/examples/cart_pole.eom");
-eom::model!(file = "models/bodies/planar_pendulum.eom");
+eom::model!(file = "models/examples/cart_pole.eom", linearize);
+eom::model!(file = "models/bodies/planar_pendulum.eom", linearize);
 
 #[test]
 fn compiled_jacobians_match_finite_differences() {

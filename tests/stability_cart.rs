@@ -21,7 +21,7 @@ use eom::flight::stability::response::{LoopTransfer, grid, margins, response};
 use nalgebra::{Complex, DMatrix, DVector, RowDVector, SVector};
 
 mod m {
-    eom::model!(file = "models/examples/cart_pole.eom");
+    eom::model!(file = "models/examples/cart_pole.eom", linearize);
 }
 use m::{CartPole, CartPoleInputs, CartPoleParameters, CartPoleRates};
 

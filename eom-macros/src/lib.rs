@@ -4,7 +4,7 @@
 //! point at the offending token (inline) or name `file:line:column` (file).
 //! On error it also emits stub items so that one mistake gives one error.
 
-use eom_symbolic::codegen::{Failure, expand_text, expand_tokens};
+use eom_symbolic::codegen::{Failure, Options, expand_text, expand_tokens};
 use eom_symbolic::error::{Errors, Loc};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
@@ -13,8 +13,14 @@ use quote::quote;
 ///
 /// ```ignore
 /// eom::model!(file = "models/cart_pole.eom");   // path relative to CARGO_MANIFEST_DIR
+/// eom::model!(file = "models/cart_pole.eom", linearize);   // also the Jacobians
 /// eom::model! { model Pendulum { parameters { m, l, g } coordinates { th } ... } }
+/// eom::model! { #[linearize] model Pendulum { ... } }
 /// ```
+///
+/// `linearize` asks for the inherent `jacobian_terms` and `linearize`
+/// (symbolic Jacobians of the right side); without it they are not
+/// generated, which for a big model halves the code to compile.
 #[proc_macro]
 pub fn model(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     expand(input.into()).into()
@@ -22,6 +28,7 @@ pub fn model(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 
 struct FileArg {
     path: syn::LitStr,
+    opts: Options,
 }
 
 impl syn::parse::Parse for FileArg {
@@ -32,10 +39,39 @@ impl syn::parse::Parse for FileArg {
         }
         input.parse::<syn::Token![=]>()?;
         let path: syn::LitStr = input.parse()?;
-        if !input.is_empty() {
-            return Err(input.error("unexpected tokens after the model file path"));
+        let mut opts = Options::default();
+        while !input.is_empty() {
+            input
+                .parse::<syn::Token![,]>()
+                .map_err(|_| input.error("expected `,` or the end after the model file path"))?;
+            if input.is_empty() {
+                break;
+            }
+            let opt: syn::Ident = input.parse()?;
+            if opt == "linearize" {
+                opts.linearize = true;
+            } else {
+                return Err(syn::Error::new(opt.span(), format!("unknown option `{opt}`: expected `linearize`")));
+            }
         }
-        Ok(FileArg { path })
+        Ok(FileArg { path, opts })
+    }
+}
+
+/// A leading `#[linearize]` of an inline model: the options and the rest.
+fn inline_options(input: TokenStream) -> Result<(Options, TokenStream), syn::Error> {
+    let mut it = input.clone().into_iter();
+    match (it.next(), it.next()) {
+        (Some(proc_macro2::TokenTree::Punct(p)), Some(proc_macro2::TokenTree::Group(g)))
+            if p.as_char() == '#' && g.delimiter() == proc_macro2::Delimiter::Bracket =>
+        {
+            let inner = g.stream().to_string();
+            if inner.trim() != "linearize" {
+                return Err(syn::Error::new(g.span(), format!("unknown option `{inner}`: expected `#[linearize]`")));
+            }
+            Ok((Options { linearize: true }, it.collect()))
+        }
+        _ => Ok((Options::default(), input)),
     }
 }
 
@@ -50,11 +86,15 @@ fn is_file_form(input: &TokenStream) -> bool {
 fn expand(input: TokenStream) -> TokenStream {
     if is_file_form(&input) {
         match syn::parse2::<FileArg>(input) {
-            Ok(arg) => expand_file(&arg.path),
+            Ok(arg) => expand_file(&arg.path, arg.opts),
             Err(e) => e.to_compile_error(),
         }
     } else {
-        match expand_tokens(input) {
+        let (opts, input) = match inline_options(input) {
+            Ok(v) => v,
+            Err(e) => return e.to_compile_error(),
+        };
+        match expand_tokens(input, opts) {
             Ok(ts) => ts,
             Err(Failure { errors, stub }) => {
                 let e = to_syn(&errors, None, Span::call_site());
@@ -65,7 +105,7 @@ fn expand(input: TokenStream) -> TokenStream {
     }
 }
 
-fn expand_file(lit: &syn::LitStr) -> TokenStream {
+fn expand_file(lit: &syn::LitStr, opts: Options) -> TokenStream {
     let rel = lit.value();
     let base = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into());
     let path = std::path::Path::new(&base).join(&rel);
@@ -84,7 +124,7 @@ fn expand_file(lit: &syn::LitStr) -> TokenStream {
     let track = quote!(
         const _: &[u8] = ::core::include_bytes!(#abs);
     );
-    match expand_text(&src) {
+    match expand_text(&src, opts) {
         Ok(ts) => quote!(#track #ts),
         Err(Failure { errors, stub }) => {
             let ce = to_syn(&errors, Some(&rel), lit.span()).to_compile_error();

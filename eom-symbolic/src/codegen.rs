@@ -9,7 +9,9 @@
 //! mass matrix, forces and kinematics: one `let` per shared node, structural
 //! zeros of `M` skipped, nalgebra static matrices, no allocation.
 //!
-//! Generated code refers to the runtime only through `::eom::__private`.
+//! With [`Options::linearize`] it also has the inherent `jacobian_terms`
+//! and `linearize` (symbolic Jacobians). Generated code refers to the
+//! runtime only through `::eom::__private`.
 
 use crate::ast;
 use crate::equations::Equations;
@@ -31,22 +33,32 @@ pub struct Failure {
     pub stub: TokenStream,
 }
 
+/// What to generate besides the equations of motion.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// Emit `jacobian_terms` and `linearize` (the symbolic Jacobians of the
+    /// whole right side: for a big model the larger part of the generated
+    /// code and of its compile time). Asked for with `linearize` in the
+    /// macro call.
+    pub linearize: bool,
+}
+
 /// Expands an inline model (the tokens inside `eom::model! { ... }`).
-pub fn expand_tokens(ts: TokenStream) -> Result<TokenStream, Failure> {
+pub fn expand_tokens(ts: TokenStream, opts: Options) -> Result<TokenStream, Failure> {
     let ast = crate::parse::parse_tokens(ts).map_err(|errors| Failure { errors, stub: TokenStream::new() })?;
-    expand_ast(&ast)
+    expand_ast(&ast, opts)
 }
 
 /// Expands a model file's text.
-pub fn expand_text(src: &str) -> Result<TokenStream, Failure> {
+pub fn expand_text(src: &str, opts: Options) -> Result<TokenStream, Failure> {
     let ast = crate::parse::parse_text(src).map_err(|errors| Failure { errors, stub: TokenStream::new() })?;
-    expand_ast(&ast)
+    expand_ast(&ast, opts)
 }
 
-fn expand_ast(ast: &ast::Model) -> Result<TokenStream, Failure> {
+fn expand_ast(ast: &ast::Model, opts: Options) -> Result<TokenStream, Failure> {
     let derived = crate::model::elaborate(ast).and_then(crate::equations::derive);
     match derived {
-        Ok(eq) => Ok(generate(&eq)),
+        Ok(eq) => Ok(generate(&eq, opts)),
         Err(errors) => Err(Failure { errors, stub: stub(ast) }),
     }
 }
@@ -146,8 +158,8 @@ fn data_struct(name: &Ident, doc: &str, fields: &[(String, TokenStream, TokenStr
 }
 
 /// Generates the Rust items for derived equations.
-pub fn generate(eq: &Equations) -> TokenStream {
-    let lin = linearize_fn(eq);
+pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
+    let lin = if opts.linearize { linearize_fn(eq) } else { inputs_consts(eq) };
     let m = &eq.model;
     let n = names(&m.name);
     let (nq, nv) = (eq.nq(), eq.nv());
@@ -325,8 +337,20 @@ pub fn generate(eq: &Equations) -> TokenStream {
     }
 }
 
-/// The inherent `linearize` method and the input names (see
-/// [`crate::linearize`]).
+/// The input count and names (inherent constants).
+fn inputs_consts(eq: &Equations) -> TokenStream {
+    let nu = eq.model.inputs.elements.len();
+    let input_names = eq.model.inputs.elements.iter().map(|e| e.name.as_str());
+    quote! {
+        /// Number of inputs (flattened, in declaration order).
+        pub const NU: usize = #nu;
+        /// Input names, in declaration order (arrays flattened).
+        pub const INPUTS: [&'static str; #nu] = [#(#input_names),*];
+    }
+}
+
+/// The inherent `jacobian_terms` and `linearize` methods and the input
+/// names (see [`crate::linearize`]).
 fn linearize_fn(eq: &Equations) -> TokenStream {
     let mut eq = eq.clone();
     let jac = crate::linearize::jacobians(&mut eq);

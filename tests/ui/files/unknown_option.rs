@@ -1,0 +1,3 @@
+eom::model!(file = "models/examples/cart_pole.eom", linearise);
+
+fn main() {}
