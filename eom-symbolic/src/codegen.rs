@@ -453,12 +453,59 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
 /// Sums with more terms than this are emitted as a block of `+=` statements.
 const LONG_SUM: usize = 16;
 
-/// Emits one `let` per arithmetic operation of the tape; returns the body
-/// and, per output, the expression (a variable, a literal or a load).
+/// Temporaries of one generated function: `let` bindings up to
+/// [`MAX_LETS`] of them, slots of one scratch array beyond.
+///
+/// Every `let` opens a lexical scope nested in the previous one, and
+/// LLVM's debug-information writer recurses once per nesting level: a
+/// function of thousands of `let`s overflows rustc's default 8 MiB stack in
+/// builds with debug information (the test profile). Array slots at
+/// constant indices nest nothing, and the optimizer keeps them in registers
+/// or on the stack as it would the `let`s.
+pub(crate) struct Temps {
+    scratch: Option<Ident>,
+    next: usize,
+}
+
+/// The most `let` temporaries a generated function uses (see [`Temps`]).
+pub(crate) const MAX_LETS: usize = 200;
+
+impl Temps {
+    /// Temporaries for a function that needs `count` of them; `name` names
+    /// the scratch array (unique within the function).
+    pub(crate) fn new(count: usize, name: &str) -> Temps {
+        Temps { scratch: (count > MAX_LETS).then(|| format_ident!("{}", name)), next: 0 }
+    }
+
+    /// The declaration of the scratch array, if any (`count` slots).
+    pub(crate) fn declare(&self, count: usize) -> TokenStream {
+        match &self.scratch {
+            Some(a) => quote!(let mut #a = [0.0f64; #count];),
+            None => TokenStream::new(),
+        }
+    }
+
+    /// Binds `expr` to a new temporary: the statement and the temporary's
+    /// expression. `hint` names a `let` binding.
+    pub(crate) fn bind(&mut self, hint: &Ident, expr: TokenStream) -> (TokenStream, TokenStream) {
+        let k = self.next;
+        self.next += 1;
+        match &self.scratch {
+            Some(a) => (quote!(#a[#k] = #expr;), quote!(#a[#k])),
+            None => (quote!(let #hint: f64 = #expr;), quote!(#hint)),
+        }
+    }
+}
+
+/// Emits one temporary per arithmetic operation of the tape (see
+/// [`Temps`]); returns the body and, per output, the expression (a
+/// temporary, a literal or a load).
 fn emit_tape(eq: &Equations, tape: &Tape) -> (TokenStream, Vec<TokenStream>) {
     let m = &eq.model;
     let mut val: Vec<TokenStream> = Vec::with_capacity(tape.ops.len());
-    let mut body = TokenStream::new();
+    let count = tape.ops.iter().filter(|op| !matches!(op, Op::Const(_) | Op::Sym(_))).count();
+    let mut temps = Temps::new(count, "tmp");
+    let mut body = temps.declare(count);
     for (i, op) in tape.ops.iter().enumerate() {
         let v = format_ident!("v{}", i);
         let expr = match op {
@@ -573,8 +620,9 @@ fn emit_tape(eq: &Equations, tape: &Tape) -> (TokenStream, Vec<TokenStream>) {
                 quote!(f64::atan2(#a, #b))
             }
         };
-        body.extend(quote!(let #v: f64 = #expr;));
-        val.push(quote!(#v));
+        let (stmt, value) = temps.bind(&v, expr);
+        body.extend(stmt);
+        val.push(value);
     }
     let outs = tape.outputs.iter().map(|&i| val[i].clone()).collect();
     (body, outs)

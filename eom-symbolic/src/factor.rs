@@ -23,9 +23,36 @@
 //! for interpreted models (a singular mass matrix, a non-finite entry of
 //! `M` or `f`), or returns its result where rounding differed.
 
+use crate::codegen::Temps;
 use eom_sparse::Pattern;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
+use std::collections::HashMap;
+
+/// The named quantities of the factorization (`d3`, `l5_2`, ...) as
+/// temporaries of the generated function.
+struct Vars {
+    temps: Temps,
+    map: HashMap<String, TokenStream>,
+    body: TokenStream,
+}
+
+impl Vars {
+    fn def(&mut self, name: String, expr: TokenStream) {
+        let (stmt, value) = self.temps.bind(&format_ident!("{}", name), expr);
+        self.body.extend(stmt);
+        self.map.insert(name, value);
+    }
+    /// A quantity defined before (by construction every one used is; a
+    /// missing one would be a defect here, made a compile error, not a
+    /// silent zero).
+    fn get(&self, name: &str) -> TokenStream {
+        self.map.get(name).cloned().unwrap_or_else(|| {
+            let msg = format!("eom: internal error: the factorization uses `{name}` before defining it");
+            quote!(::core::compile_error!(#msg))
+        })
+    }
+}
 
 /// Sums with more terms than this are emitted as statements (`s -= ...;`).
 const LONG_SUM: usize = 16;
@@ -58,39 +85,31 @@ pub fn solve_body(n: usize, pairs: &[(usize, usize)], fallback: TokenStream) -> 
         quote!(m[#at])
     };
     let tiny = n as f64 * f64::EPSILON;
-    let mut body = quote! {
+    let stored: usize = (0..n).map(|k| s.below(k).len()).sum();
+    let count = 4 * n + 2 * stored;
+    let temps = Temps::new(count, "fac");
+    let mut v = Vars { body: temps.declare(count), temps, map: HashMap::new() };
+    let prologue = quote! {
         let m = mass.as_slice();
         let f = forces.as_slice();
         let mut ok = true;
     };
+    let product = |v: &Vars, a: String, b: String| {
+        let (a, b) = (v.get(&a), v.get(&b));
+        quote!(#a * #b)
+    };
     for k in 0..n {
-        let d = format_ident!("d{}", k);
-        let r = format_ident!("r{}", k);
         let akk = entry(k, k);
-        let terms = s
-            .updates(k, k)
-            .into_iter()
-            .map(|j| {
-                let (l, c) = (format_ident!("l{}_{}", k, j), format_ident!("c{}_{}", k, j));
-                quote!(#l * #c)
-            })
-            .collect();
-        let dk = minus_sum(akk.clone(), terms);
-        body.extend(quote! {
-            let #d: f64 = #dk;
-            ok &= #d > f64::abs(#akk) * #tiny;
-            let #r: f64 = 1.0 / #d;
-        });
+        let terms =
+            s.updates(k, k).into_iter().map(|j| product(&v, format!("l{k}_{j}"), format!("c{k}_{j}"))).collect();
+        v.def(format!("d{k}"), minus_sum(akk.clone(), terms));
+        let d = v.get(&format!("d{k}"));
+        v.body.extend(quote!(ok &= #d > f64::abs(#akk) * #tiny;));
+        v.def(format!("r{k}"), quote!(1.0 / #d));
+        let r = v.get(&format!("r{k}"));
         for &i in s.below(k) {
-            let (c, l) = (format_ident!("c{}_{}", i, k), format_ident!("l{}_{}", i, k));
-            let terms: Vec<TokenStream> = s
-                .updates(i, k)
-                .into_iter()
-                .map(|j| {
-                    let (lij, ckj) = (format_ident!("l{}_{}", i, j), format_ident!("c{}_{}", k, j));
-                    quote!(#lij * #ckj)
-                })
-                .collect();
+            let terms: Vec<TokenStream> =
+                s.updates(i, k).into_iter().map(|j| product(&v, format!("l{i}_{j}"), format!("c{k}_{j}"))).collect();
             let cik = if s.in_matrix(i, k) {
                 minus_sum(entry(i, k), terms)
             } else if terms.is_empty() {
@@ -98,10 +117,9 @@ pub fn solve_body(n: usize, pairs: &[(usize, usize)], fallback: TokenStream) -> 
             } else {
                 minus_sum(quote!(0.0), terms)
             };
-            body.extend(quote! {
-                let #c: f64 = #cik;
-                let #l: f64 = #c * #r;
-            });
+            v.def(format!("c{i}_{k}"), cik);
+            let c = v.get(&format!("c{i}_{k}"));
+            v.def(format!("l{i}_{k}"), quote!(#c * #r));
         }
     }
     // forward: y_i = f_order[i] − Σ_k L_ik y_k
@@ -112,38 +130,24 @@ pub fn solve_body(n: usize, pairs: &[(usize, usize)], fallback: TokenStream) -> 
         }
     }
     for (i, cols) in rows.iter().enumerate() {
-        let y = format_ident!("y{}", i);
         let fi = order[i];
-        let terms = cols
-            .iter()
-            .map(|&k| {
-                let (l, yk) = (format_ident!("l{}_{}", i, k), format_ident!("y{}", k));
-                quote!(#l * #yk)
-            })
-            .collect();
-        let e = minus_sum(quote!(f[#fi]), terms);
-        body.extend(quote!(let #y: f64 = #e;));
+        let terms = cols.iter().map(|&k| product(&v, format!("l{i}_{k}"), format!("y{k}"))).collect();
+        v.def(format!("y{i}"), minus_sum(quote!(f[#fi]), terms));
     }
     // back: x_k = y_k / D_k − Σ_i L_ik x_i
     for k in (0..n).rev() {
-        let (x, y, r) = (format_ident!("x{}", k), format_ident!("y{}", k), format_ident!("r{}", k));
-        let terms = s
-            .below(k)
-            .iter()
-            .map(|&i| {
-                let (l, xi) = (format_ident!("l{}_{}", i, k), format_ident!("x{}", i));
-                quote!(#l * #xi)
-            })
-            .collect();
-        let e = minus_sum(quote!(#y * #r), terms);
-        body.extend(quote!(let #x: f64 = #e;));
+        let first = product(&v, format!("y{k}"), format!("r{k}"));
+        let terms = s.below(k).iter().map(|&i| product(&v, format!("l{i}_{k}"), format!("x{i}"))).collect();
+        v.def(format!("x{k}"), minus_sum(first, terms));
     }
     let mut position = vec![0; n];
     for (k, &v) in order.iter().enumerate() {
         position[v] = k;
     }
-    let out: Vec<_> = (0..n).map(|v| format_ident!("x{}", position[v])).collect();
+    let out: Vec<TokenStream> = (0..n).map(|u| v.get(&format!("x{}", position[u]))).collect();
+    let body = v.body;
     quote! {
+        #prologue
         #body
         // NaN and ±∞ anywhere in the solution reach this sum
         let mut check: f64 = 0.0;
