@@ -170,22 +170,6 @@ mod tests {
     use crate::linsolve::solve_spd;
     use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
-    /// An arrow: velocities 0..c couple with everything, each pair of
-    /// leaves (c + 2l, c + 2l + 1) with each other and the core only.
-    fn arrow(core: usize, leaves: usize) -> (usize, Vec<(usize, usize)>) {
-        let n = core + 2 * leaves;
-        let mut p = Vec::new();
-        for i in 0..n {
-            for j in 0..=i {
-                let leaf_pair = i >= core && j >= core && (i - core) / 2 == (j - core) / 2;
-                if j < core || leaf_pair {
-                    p.push((i, j));
-                }
-            }
-        }
-        (n, p)
-    }
-
     fn random_spd(n: usize, pattern: &[(usize, usize)], seed: u64) -> DMatrix<f64> {
         let mut s = seed;
         let mut next = || {
@@ -211,17 +195,17 @@ mod tests {
     }
 
     #[test]
-    fn an_arrow_is_eliminated_without_fill() {
-        let (n, p) = arrow(10, 6);
-        let e = Elimination::new(n, &p);
-        // The core is a clique, so whatever the ties of minimum degree
-        // (here the last leaf pair ties with the core), nothing fills.
+    fn a_star_is_solved_without_fill_at_a_fraction_of_the_dense_work() {
+        // twelve leaves around velocity 0, as the launcher's pendulums
+        // around its rigid core (the block version: eom_sparse's tests)
+        let star: Vec<(usize, usize)> = (1..13).map(|i| (i, 0)).collect();
+        let e = Elimination::new(13, &star);
         assert_eq!(e.fill(), 0, "{:?}", e.order());
-        let m = random_spd(n, &p, 7);
-        let f = DVector::from_fn(n, |i, _| i as f64 - 5.0);
-        let x = e.solve(&m, &f).unwrap_or_else(|_| DVector::zeros(n));
-        assert!((&m * &x - &f).norm() < 1e-12 * f.norm());
         assert!(e.saves_work());
+        let m = random_spd(13, &star, 7);
+        let f = DVector::from_fn(13, |i, _| i as f64 - 5.0);
+        let x = e.solve(&m, &f).unwrap_or_else(|_| DVector::zeros(13));
+        assert!((&m * &x - &f).norm() < 1e-12 * f.norm());
     }
 
     #[test]
