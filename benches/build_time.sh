@@ -12,7 +12,8 @@
 # Default: the launcher in its three sizes, with and without the Jacobians.
 # The scratch crates live in target/build-time and build into the
 # repository's own target directory with its release profile, so eom and
-# its dependencies are the release build's (built once if missing).
+# its dependencies are the release build's (built once if missing; the
+# workspace's Cargo.lock pins the same versions).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 work="$root/target/build-time"
@@ -32,6 +33,9 @@ for spec in "${models[@]}"; do
     crate="$work/$name"
     mkdir -p "$crate/src"
     cp "$root/$file" "$crate/model.eom"
+    # the workspace's versions of every dependency, so that the release
+    # build's artifacts are reused
+    [ -f "$crate/Cargo.lock" ] || cp "$root/Cargo.lock" "$crate/Cargo.lock"
     cat > "$crate/Cargo.toml" <<TOML
 [package]
 name = "$name"
