@@ -475,10 +475,9 @@ impl System for Flight {
         Ok(Energy::default())
     }
     /// Renormalizes the quaternion once its norm has drifted past
-    /// `eom_runtime::DRIFT` (the
-    /// equations are evaluated on the unit quaternion anyway; a projection
-    /// restarts the integrator, which loses its step-size history), and
-    /// keeps locked coordinates at zero.
+    /// `eom_runtime::DRIFT` (the equations are evaluated on the unit
+    /// quaternion anyway; a projection restarts the integrator, which loses
+    /// its step-size history), and keeps locked coordinates at zero.
     fn project(&self, x: &mut [f64]) -> bool {
         let groups = Launcher::NORM_GROUPS;
         let mut changed = eom_runtime::groups_drifted(x, groups) && eom_runtime::normalize_groups(x, groups);

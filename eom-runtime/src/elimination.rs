@@ -22,17 +22,11 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, allocator::Allocator};
 /// ([`eom_sparse::Pattern`]) and the entries of `M` it reads.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Elimination {
-    n: usize,
-    /// `order[k]`: the velocity eliminated k-th.
-    order: Vec<usize>,
-    /// For each step k, the later steps i > k with `L[i][k]` structurally
-    /// non-zero, ascending.
-    below: Vec<Vec<usize>>,
+    /// The order and the factor's pattern.
+    pattern: eom_sparse::Pattern,
     /// `(permuted row, permuted column, row, column)` of every entry of the
     /// factor's lower triangle that `M` fills before elimination.
     gather: Vec<(usize, usize, usize, usize)>,
-    /// Multiply–adds of one factorization, and of a dense one.
-    flops: (usize, usize),
 }
 
 impl Elimination {
@@ -41,41 +35,39 @@ impl Elimination {
     /// included). Entries outside the pattern are taken as zero.
     pub fn new(n: usize, pattern: &[(usize, usize)]) -> Elimination {
         let s = eom_sparse::Pattern::new(n, pattern);
-        let order = s.order().to_vec();
-        let below: Vec<Vec<usize>> = (0..n).map(|k| s.below(k).to_vec()).collect();
+        let order = s.order();
         let mut gather = Vec::new();
         for (k, &v) in order.iter().enumerate() {
             gather.push((k, k, v, v));
-            for &i in &below[k] {
+            for &i in s.below(k) {
                 if s.in_matrix(i, k) {
                     gather.push((i, k, order[i], v));
                 }
             }
         }
-        Elimination { n, order, below, gather, flops: (s.factor_flops(), s.dense_flops()) }
+        Elimination { pattern: s, gather }
     }
 
     /// The elimination order.
     pub fn order(&self) -> &[usize] {
-        &self.order
+        self.pattern.order()
     }
 
     /// Entries of the factor's strict lower triangle that are not in the
     /// pattern (fill-in).
     pub fn fill(&self) -> usize {
-        let stored: usize = self.below.iter().map(Vec::len).sum();
-        stored + self.n - self.gather.len()
+        self.pattern.fill()
     }
 
     /// Multiply–adds of one factorization.
     pub fn factor_flops(&self) -> usize {
-        self.flops.0
+        self.pattern.factor_flops()
     }
 
     /// Multiply–adds of a dense Cholesky of the same size (the same count
     /// for a pattern with every entry).
     pub fn dense_flops(&self) -> usize {
-        self.flops.1
+        self.pattern.dense_flops()
     }
 
     /// True if following the pattern saves at least a third of a dense
@@ -95,7 +87,7 @@ impl Elimination {
     where
         DefaultAllocator: Allocator<D, D> + Allocator<D>,
     {
-        let n = self.n;
+        let (n, order) = (self.pattern.n(), self.pattern.order());
         if f.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "force vector".into() });
         }
@@ -112,7 +104,7 @@ impl Elimination {
             l[pj * n + pi] = v;
         }
         for k in 0..n {
-            let orig = m[(self.order[k], self.order[k])];
+            let orig = m[(order[k], order[k])];
             let d = l[k * n + k];
             if d.is_nan() || d <= orig.abs() * f64::EPSILON * n as f64 {
                 return Err(EvalError::SingularMassMatrix);
@@ -120,7 +112,7 @@ impl Elimination {
             let d = d.sqrt();
             l[k * n + k] = d;
             let inv = 1.0 / d;
-            let below = &self.below[k];
+            let below = self.pattern.below(k);
             let (done, rest) = l.split_at_mut((k + 1) * n);
             let col = &mut done[k * n..];
             for &i in below {
@@ -137,28 +129,28 @@ impl Elimination {
         }
         let mut yv = f.clone();
         let y = yv.as_mut_slice();
-        for (k, &o) in self.order.iter().enumerate() {
+        for (k, &o) in order.iter().enumerate() {
             y[k] = f[o];
         }
         for k in 0..n {
             let yk = y[k] / l[k * n + k];
             y[k] = yk;
             let col = &l[k * n..(k + 1) * n];
-            for &i in &self.below[k] {
+            for &i in self.pattern.below(k) {
                 y[i] -= col[i] * yk;
             }
         }
         for k in (0..n).rev() {
             let col = &l[k * n..(k + 1) * n];
             let mut s = y[k];
-            for &i in &self.below[k] {
+            for &i in self.pattern.below(k) {
                 s -= col[i] * y[i];
             }
             y[k] = s / col[k];
         }
         let mut x = f.clone();
         for k in 0..n {
-            x[self.order[k]] = y[k];
+            x[order[k]] = y[k];
         }
         Ok(x)
     }

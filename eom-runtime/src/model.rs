@@ -219,10 +219,11 @@ type Args<M, const NQ: usize, const NV: usize> = (
 
 /// A compiled model with its parameters and a *drive* callback, as a
 /// [`System`]. Unit-norm groups (quaternions) are evaluated normalized, and
-/// the state is projected back to unit norm only past [`DRIFT`]. At every evaluation the callback receives the time and the
-/// state and may set the inputs and the current values and rates of the
-/// time-varying parameters (starting from the constant parameters given
-/// here, default rates and default inputs).
+/// the state is projected back to unit norm only past [`DRIFT`]. At every
+/// evaluation the callback receives the time and the state and may set the
+/// inputs and the current values and rates of the time-varying parameters
+/// (starting from the constant parameters given here, default rates and
+/// default inputs).
 pub struct Compiled<M, F, const NQ: usize, const NV: usize>
 where
     M: Model<NQ, NV>,

@@ -6,8 +6,10 @@
 //! first-order rate, an array `[first, second, ...]` for higher orders),
 //! `XInputs`, the unit struct `X`, and `impl eom::Model<NQ, NV> for X`.
 //! The body of `dynamics` is the common-subexpression-eliminated tape of the
-//! mass matrix, forces and kinematics: one `let` per shared node, structural
-//! zeros of `M` skipped, nalgebra static matrices, no allocation.
+//! mass matrix, forces and kinematics: one temporary per shared node (a
+//! `let`, or a slot of a scratch array in big functions: [`Temps`]),
+//! structural zeros of `M` skipped, nalgebra static matrices, no
+//! allocation; `solve_mass` is the LDLᵀ of [`crate::factor`].
 //!
 //! With [`Options::linearize`] it also has the inherent `jacobian_terms`
 //! and `linearize` (symbolic Jacobians). Generated code refers to the
@@ -450,8 +452,9 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     }
 }
 
-/// Sums with more terms than this are emitted as a block of `+=` statements.
-const LONG_SUM: usize = 16;
+/// Sums with more terms than this are emitted as a block of `+=` statements
+/// (here and in [`crate::factor`]).
+pub(crate) const LONG_SUM: usize = 16;
 
 /// Temporaries of one generated function: `let` bindings up to
 /// [`MAX_LETS`] of them, slots of one scratch array beyond.
@@ -464,6 +467,7 @@ const LONG_SUM: usize = 16;
 /// or on the stack as it would the `let`s.
 pub(crate) struct Temps {
     scratch: Option<Ident>,
+    count: usize,
     next: usize,
 }
 
@@ -474,11 +478,12 @@ impl Temps {
     /// Temporaries for a function that needs `count` of them; `name` names
     /// the scratch array (unique within the function).
     pub(crate) fn new(count: usize, name: &str) -> Temps {
-        Temps { scratch: (count > MAX_LETS).then(|| format_ident!("{}", name)), next: 0 }
+        Temps { scratch: (count > MAX_LETS).then(|| format_ident!("{}", name)), count, next: 0 }
     }
 
-    /// The declaration of the scratch array, if any (`count` slots).
-    pub(crate) fn declare(&self, count: usize) -> TokenStream {
+    /// The declaration of the scratch array, if any.
+    pub(crate) fn declare(&self) -> TokenStream {
+        let count = self.count;
         match &self.scratch {
             Some(a) => quote!(let mut #a = [0.0f64; #count];),
             None => TokenStream::new(),
@@ -505,7 +510,7 @@ fn emit_tape(eq: &Equations, tape: &Tape) -> (TokenStream, Vec<TokenStream>) {
     let mut val: Vec<TokenStream> = Vec::with_capacity(tape.ops.len());
     let count = tape.ops.iter().filter(|op| !matches!(op, Op::Const(_) | Op::Sym(_))).count();
     let mut temps = Temps::new(count, "tmp");
-    let mut body = temps.declare(count);
+    let mut body = temps.declare();
     for (i, op) in tape.ops.iter().enumerate() {
         let v = format_ident!("v{}", i);
         let expr = match op {

@@ -23,7 +23,7 @@
 //! for interpreted models (a singular mass matrix, a non-finite entry of
 //! `M` or `f`), or returns its result where rounding differed.
 
-use crate::codegen::Temps;
+use crate::codegen::{LONG_SUM, Temps};
 use eom_sparse::Pattern;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -54,10 +54,8 @@ impl Vars {
     }
 }
 
-/// Sums with more terms than this are emitted as statements (`s -= ...;`).
-const LONG_SUM: usize = 16;
-
-/// `first − Σ products` as an expression (a block of statements when long).
+/// `first − Σ products` as an expression (a block of statements when
+/// longer than [`LONG_SUM`], as the tape's sums).
 fn minus_sum(first: TokenStream, products: Vec<TokenStream>) -> TokenStream {
     if products.len() > LONG_SUM {
         quote!({ let mut s: f64 = #first; #(s -= #products;)* s })
@@ -88,7 +86,7 @@ pub fn solve_body(n: usize, pairs: &[(usize, usize)], fallback: TokenStream) -> 
     let stored: usize = (0..n).map(|k| s.below(k).len()).sum();
     let count = 4 * n + 2 * stored;
     let temps = Temps::new(count, "fac");
-    let mut v = Vars { body: temps.declare(count), temps, map: HashMap::new() };
+    let mut v = Vars { body: temps.declare(), temps, map: HashMap::new() };
     let prologue = quote! {
         let m = mass.as_slice();
         let f = forces.as_slice();
