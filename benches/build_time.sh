@@ -24,6 +24,12 @@ if [ ${#models[@]} -eq 0 ]; then
     models=(models/launcher.eom models/launcher.eom:linearize
             tests/models/launcher_3x4.eom tests/models/launcher_4x6.eom tests/models/launcher_4x6.eom:linearize)
 fi
+for spec in "${models[@]}"; do
+    if [ ! -f "$root/${spec%%:*}" ]; then
+        echo "build_time.sh: no model file $root/${spec%%:*}" >&2
+        exit 2
+    fi
+done
 printf '%-40s %10s %12s\n' "model" "rebuild s" "peak MB"
 for spec in "${models[@]}"; do
     file="${spec%%:*}"
