@@ -51,6 +51,10 @@ pub struct Frozen {
     pub slope_thrust: [f64; MODEL_BENDING],
     /// Mode shapes at the centre of pressure (zero for a rigid case).
     pub shape_cp: [f64; MODEL_BENDING],
+    /// Modal stiffness `k_b = M_b ω_b²`, N/m, of each mode treated
+    /// quasi-statically ([`bending_in_effect`]); `None` for a dynamic mode
+    /// (and every mode of a rigid case).
+    pub static_stiffness: [Option<f64>; MODEL_BENDING],
 }
 
 /// The state components the loop depends on.
@@ -82,6 +86,11 @@ pub struct LoopOutput<T> {
     pub moment: Vector3<T>,
     /// Modal forces of the lateral forces, N (per bending mode).
     pub modal_y: [T; MODEL_BENDING],
+    /// Bending coordinates in effect, m: the state's for a dynamic mode,
+    /// the static deflection for a quasi-static one ([`bending_in_effect`]).
+    pub eta_y: [T; MODEL_BENDING],
+    /// See `eta_y`.
+    pub eta_z: [T; MODEL_BENDING],
     /// See `modal_y`.
     pub modal_z: [T; MODEL_BENDING],
     /// Axial specific force (thrust and drag over mass), m/s².
@@ -128,12 +137,13 @@ pub fn closed_loop<T: RealField + Copy>(
     let f_aero = aerodynamics::force(a, &air_data);
     let r_cp = Vector3::new(c(a.center_of_pressure - f.x_cm), T::zero(), T::zero());
     let pr = &sc.propulsion;
+    let [eta_y, eta_z] = bending_in_effect(f, x, &f_aero);
     let (mut e_y, mut e_z, mut s_y, mut s_z) = (T::zero(), T::zero(), T::zero(), T::zero());
     for b in 0..MODEL_BENDING {
-        e_y += x.eta_y[b] * c(f.shape_thrust[b]);
-        e_z += x.eta_z[b] * c(f.shape_thrust[b]);
-        s_y += x.eta_y[b] * c(f.slope_thrust[b]);
-        s_z += x.eta_z[b] * c(f.slope_thrust[b]);
+        e_y += eta_y[b] * c(f.shape_thrust[b]);
+        e_z += eta_z[b] * c(f.shape_thrust[b]);
+        s_y += eta_y[b] * c(f.slope_thrust[b]);
+        s_z += eta_z[b] * c(f.slope_thrust[b]);
     }
     let f_eng = propulsion::force(&f.thrust, x.delta[0], x.delta[1], (s_y, s_z));
     let r_e = Vector3::new(c(pr.position - f.x_cm), e_y, e_z);
@@ -164,6 +174,8 @@ pub fn closed_loop<T: RealField + Copy>(
         moment,
         modal_y,
         modal_z,
+        eta_y,
+        eta_z,
         axial_acceleration,
         air_data,
         wind_body,
@@ -173,6 +185,58 @@ pub fn closed_loop<T: RealField + Copy>(
         delta_rate,
         integral_rate: [err.y, err.z],
     }
+}
+
+/// The bending coordinates in effect, m, (η_y, η_z): the state's `x` for
+/// a dynamic mode; for a quasi-static mode `b` (`k_b` =
+/// `f.static_stiffness[b]`), the static deflection of the free–free
+/// structure under its modal force, with inertia relief (mean axes):
+///
+/// `k_b η_b = Q_b = F_e,⊥ Φ_b(X_E) + F_a,⊥ Φ_b(X_cp)`
+///
+/// in each plane, with `F_a` the aerodynamic force `f_aero`. The engines'
+/// lateral force is affine in the slope of the thrust line at the thrust
+/// point ([`propulsion::force`]): `F_e,⊥ = F_d + T σ_q`, where `F_d` holds
+/// the dynamic modes' slope and `σ_q = Σ_q Φ′_b(X_E) η_b` is the
+/// quasi-static modes' (a follower force). So `σ_q = A / (1 − T G)` with
+/// `A = Σ_q Φ′_b (F_d Φ_b(X_E) + F_a Φ_b(X_cp)) / k_b` and
+/// `G = Σ_q Φ′_b Φ_b(X_E) / k_b`, and then each `η_b = Q_b / k_b`: closed
+/// form, so dual numbers carry its derivatives. Near the aft end `Φ Φ′ < 0`
+/// and `T > 0`, so `1 − T G > 1`; where `1 − T G ≤ 0` (static divergence)
+/// the quasi-static coordinates are NaN, which the flight reports.
+pub fn bending_in_effect<T: RealField + Copy>(
+    f: &Frozen,
+    x: &LoopState<T>,
+    f_aero: &Vector3<T>,
+) -> [[T; MODEL_BENDING]; 2] {
+    let c = |v: f64| -> T { nalgebra::convert(v) };
+    let mut eta = [x.eta_y, x.eta_z];
+    if f.static_stiffness.iter().all(Option::is_none) {
+        return eta;
+    }
+    let quasi = |b: usize| f.static_stiffness[b].map(|k| (b, k));
+    let qs = || (0..MODEL_BENDING).filter_map(quasi);
+    // the dynamic modes' slope, and the engines' force there and at unit slope more
+    let mut slope = [T::zero(); 2];
+    for b in (0..MODEL_BENDING).filter(|&b| f.static_stiffness[b].is_none()) {
+        for (p, s) in slope.iter_mut().enumerate() {
+            *s += eta[p][b] * c(f.slope_thrust[b]);
+        }
+    }
+    let f_d = propulsion::force(&f.thrust, x.delta[0], x.delta[1], (slope[0], slope[1]));
+    let f_1 = propulsion::force(&f.thrust, x.delta[0], x.delta[1], (slope[0] + T::one(), slope[1] + T::one()));
+    let g: T = qs().map(|(b, k)| c(f.slope_thrust[b] * f.shape_thrust[b] / k)).fold(T::zero(), |a, v| a + v);
+    for (p, axis) in [(0, 1), (1, 2)] {
+        let (fd, t, fa) = (f_d[axis], f_1[axis] - f_d[axis], f_aero[axis]);
+        let load = |b: usize| fd * c(f.shape_thrust[b]) + fa * c(f.shape_cp[b]);
+        let a: T = qs().map(|(b, k)| load(b) * c(f.slope_thrust[b] / k)).fold(T::zero(), |acc, v| acc + v);
+        let denominator = T::one() - t * g;
+        let sigma = if denominator > T::zero() { a / denominator } else { c(f64::NAN) };
+        for (b, k) in qs() {
+            eta[p][b] = ((fd + t * sigma) * c(f.shape_thrust[b]) + fa * c(f.shape_cp[b])) / c(k);
+        }
+    }
+    eta
 }
 
 impl<T: Copy> LoopOutput<T> {
@@ -188,6 +252,8 @@ impl<T: Copy> LoopOutput<T> {
             moment: self.moment.map(&f),
             modal_y: self.modal_y.map(&f),
             modal_z: self.modal_z.map(&f),
+            eta_y: self.eta_y.map(&f),
+            eta_z: self.eta_z.map(&f),
             axial_acceleration: f(self.axial_acceleration),
             air_data: AirData {
                 speed: f(a.speed),

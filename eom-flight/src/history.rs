@@ -3,7 +3,7 @@
 
 use crate::error::{FlyError, io};
 use crate::scenario::{MODEL_BENDING, MODEL_MODES, MODEL_TANKS};
-use crate::sim::{DELTA_P, Diagnostics, ETA_Y, NQ, PSI_Z, U};
+use crate::sim::{DELTA_P, Diagnostics, ETA_Y, PSI_Z, U};
 use eom_runtime::attitude::euler_321;
 use eom_runtime::{CsvRecorder, Stats};
 use std::path::{Path, PathBuf};
@@ -142,7 +142,7 @@ pub fn row(t: f64, x: &[f64], d: &Diagnostics) -> Vec<f64> {
         s.sloshing_moment.z,
     ];
     r.extend(x[PSI_Z..ETA_Y].iter().map(|v| deg(*v)));
-    r.extend(&x[ETA_Y..NQ]);
+    r.extend(d.eta.iter().flatten());
     r
 }
 

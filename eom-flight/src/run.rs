@@ -25,7 +25,7 @@ fn options(sc: &Scenario) -> Options {
 
 /// The design flight's case: calm air, liquid locked, rigid structure.
 pub fn design_case() -> Case {
-    Case { name: "design".into(), slosh: false, wind: false, elasticity: false }
+    Case { name: "design".into(), slosh: false, wind: false, elasticity: false, quasi_static_modes: vec![] }
 }
 
 /// The guidance every case flies. For the gravity turn: the command of the

@@ -279,6 +279,14 @@ pub struct Case {
     pub wind: bool,
     /// Bending modes free (true) or locked at zero (a rigid vehicle).
     pub elasticity: bool,
+    /// Bending modes treated quasi-statically (residualized), by index in
+    /// `bending.frequencies_hz` (0 the first), each in both planes: the
+    /// mode holds the static deflection of the loads at every instant
+    /// (no modal velocity or acceleration), see [`crate::sim`]. For modes
+    /// far above the control and slosh bands; empty (the default): every
+    /// mode of an elastic case is dynamic. Only with `elasticity = true`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub quasi_static_modes: Vec<usize>,
 }
 
 /// A bad scenario: the key, what was expected, what was found.
@@ -630,6 +638,21 @@ impl Scenario {
             }
             if self.cases[..i].iter().any(|o| o.name == case.name) {
                 c.fail(format!("cases[{i}].name"), "a name not used by an earlier case", format!("{:?}", case.name));
+            }
+            let key = format!("cases[{i}].quasi_static_modes");
+            if !case.quasi_static_modes.is_empty() && !case.elasticity {
+                c.fail(
+                    &key,
+                    "no modes for a rigid case (elasticity = false)",
+                    format!("{:?}", case.quasi_static_modes),
+                );
+            }
+            for (n, &b) in case.quasi_static_modes.iter().enumerate() {
+                if b >= MODEL_BENDING {
+                    c.fail(format!("{key}[{n}]"), format!("a mode index below {MODEL_BENDING}"), b);
+                } else if case.quasi_static_modes[..n].contains(&b) {
+                    c.fail(format!("{key}[{n}]"), "a mode not named before", b);
+                }
             }
         }
         if c.0.is_empty()

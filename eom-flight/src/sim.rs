@@ -25,6 +25,24 @@
 //! liquid moves with the tank as a rigid body) and one with `elasticity =
 //! false` the bending modes; locked velocities are removed from the solve
 //! (the reduced system `M_ff a_f = f_f` is the constrained motion).
+//!
+//! Quasi-static (residualized) bending modes (`quasi_static_modes` of a
+//! case): a mode far above the control and slosh bands follows its loads
+//! with no dynamics of its own. Its modal velocity and acceleration are
+//! held at zero (locked, as above; the state's η stays 0) and its
+//! coordinate is the static deflection of the free–free structure under
+//! the modal force, with inertia relief (mean axes):
+//!
+//! `M_b ω_b² η_b = Q_b(η)`,   `Q_b = F_e,⊥ Φ_b(X_E) + F_a,⊥ Φ_b(X_cp)`,
+//!
+//! solved in closed form in each plane at every evaluation
+//! ([`crate::closed_loop::bending_in_effect`]: the engine's lateral force is
+//! affine in the thrust line's slope, a follower force).
+//! Neglected, against the dynamic mode: the mode's own inertia and damping,
+//! and the part of its equation that couples it to the pendulums (their
+//! reaction `Σ m_s L Φ ψ̈`, about 1 % of the engine's modal force here) and
+//! to the rotation of the axes (`−q² M_b η`, 10⁻⁶ of the stiffness). The
+//! pendulums then see no elastic hinge acceleration from that mode.
 
 use crate::aerodynamics::AirData;
 use crate::closed_loop::{Frozen, LoopOutput, LoopState, closed_loop};
@@ -96,6 +114,10 @@ pub struct Diagnostics {
     pub velocity_ned: Vector3<f64>,
     /// Gravity (gravitation and centrifugal), NED, m/s².
     pub gravity_ned: Vector3<f64>,
+    /// The bending coordinates in effect, m (per unit mode shape), y then
+    /// z plane: the state's for a dynamic mode, the static deflection for a
+    /// quasi-static one.
+    pub eta: [[f64; MODEL_BENDING]; 2],
 }
 
 /// The flight of one case, as a first-order system.
@@ -108,6 +130,7 @@ pub struct Flight {
     modes: Vec<Mode>,
     sc: Scenario,
     locked: [bool; NV],
+    quasi_static: [bool; MODEL_BENDING],
     azimuth: f64,
 }
 
@@ -118,8 +141,14 @@ impl Flight {
         let schedule = Schedule::new(&vehicle, sc.flight.duration).map_err(|e| e.to_string())?;
         let mut locked = [false; NV];
         let slosh = 6..6 + 2 * MODEL_TANKS * MODEL_MODES;
+        let quasi_static: [bool; MODEL_BENDING] =
+            std::array::from_fn(|b| case.elasticity && case.quasi_static_modes.contains(&b));
         for (i, l) in locked.iter_mut().enumerate() {
-            *l = if slosh.contains(&i) { !case.slosh } else { i >= slosh.end && !case.elasticity };
+            *l = if slosh.contains(&i) {
+                !case.slosh
+            } else {
+                i >= slosh.end && (!case.elasticity || quasi_static[(i - slosh.end) % MODEL_BENDING])
+            };
         }
         let wind = if case.wind { sc.wind.clone() } else { Wind::default() };
         Ok(Flight {
@@ -131,6 +160,7 @@ impl Flight {
             modes: (0..MODEL_BENDING).map(|i| Mode::free_free(i, sc.vehicle.length)).collect(),
             sc: sc.clone(),
             locked,
+            quasi_static,
             azimuth: sc.site.azimuth_deg.to_radians(),
         })
     }
@@ -188,6 +218,12 @@ impl Flight {
         let mut d = Diagnostics { mass: s[q::TOTAL].value, ..Default::default() };
         let (frozen, g_ned) = self.frozen(t, x, &s);
         let lp = closed_loop(&self.sc, &frozen, &Self::loop_state(x), None);
+        if lp.eta_y.iter().chain(&lp.eta_z).any(|v| !v.is_finite()) {
+            return Err(EvalError::Callback(
+                "quasi-static bending: static divergence (the follower thrust's loop gain reached 1)".into(),
+            ));
+        }
+        d.eta = [lp.eta_y, lp.eta_z];
         d.altitude = frozen.altitude;
         d.gravity_ned = g_ned;
         d.air = frozen.air;
@@ -204,7 +240,7 @@ impl Flight {
         let u = Self::inputs(&lp, &g_ned);
         // model parameters and rates
         let (p, r) = self.parameters(&s, d.axial_acceleration.max(1.0));
-        let (qv, wv) = Self::model_state(x);
+        let (qv, wv) = Self::model_state_with(x, &lp);
         let dyn_ = Launcher::dynamics(t, &qv, &wv, &p, &r, &u);
         let acc = self.solve(&dyn_.mass, &dyn_.forces)?;
         dx[..NQ].copy_from_slice(dyn_.rates.as_slice());
@@ -229,16 +265,17 @@ impl Flight {
                 // velocity 6 + n is the rate of coordinate 7 + n
                 let angle = |c: usize| Rates { value: x[c], rate: x[NQ + c - 1], rate2: acc[c - 1] };
                 // the hinge's elastic displacement Σ Φ η, rate and acceleration
+                // (a quasi-static mode's rate and acceleration are zero)
                 let elastic = [0, 1, 2].map(|n| {
-                    let of = |first: usize, phi: &[f64; MODEL_BENDING]| -> f64 {
+                    let of = |first: usize, eta: &[f64; MODEL_BENDING], phi: &[f64; MODEL_BENDING]| -> f64 {
                         (0..MODEL_BENDING)
                             .map(|b| {
                                 let c = first + b;
-                                phi[b] * [x[c], x[NQ + c - 1], acc[c - 1]][n]
+                                phi[b] * [eta[b], x[NQ + c - 1], acc[c - 1]][n]
                             })
                             .sum()
                     };
-                    Vector3::new(0.0, of(ETA_Y, &p.Phy[j][k]), of(ETA_Z, &p.Phz[j][k]))
+                    Vector3::new(0.0, of(ETA_Y, &lp.eta_y, &p.Phy[j][k]), of(ETA_Z, &lp.eta_z, &p.Phz[j][k]))
                 });
                 Bob {
                     mass: s[i].value,
@@ -275,6 +312,7 @@ impl Flight {
             shape_thrust: [0.0; MODEL_BENDING],
             slope_thrust: [0.0; MODEL_BENDING],
             shape_cp: [0.0; MODEL_BENDING],
+            static_stiffness: [None; MODEL_BENDING],
             altitude,
         };
         if self.case.elasticity {
@@ -282,6 +320,10 @@ impl Flight {
                 f.shape_thrust[b] = m.shape(pr.position);
                 f.slope_thrust[b] = m.slope(pr.position);
                 f.shape_cp[b] = m.shape(a.center_of_pressure);
+                if self.quasi_static[b] {
+                    let (mass, omega) = self.modal_mass_and_frequency(s, b);
+                    f.static_stiffness[b] = Some(mass * omega * omega);
+                }
             }
         }
         let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
@@ -330,6 +372,27 @@ impl Flight {
         (qv, SVector::<f64, NV>::from_column_slice(&x[NQ..NQ + NV]))
     }
 
+    /// [`Flight::model_state`] with the bending coordinates in effect in
+    /// the loop's output `lp` (the quasi-static modes' deflection).
+    fn model_state_with(x: &[f64], lp: &LoopOutput<f64>) -> (SVector<f64, NQ>, SVector<f64, NV>) {
+        let (mut qv, wv) = Self::model_state(x);
+        qv.fixed_rows_mut::<MODEL_BENDING>(ETA_Y).copy_from_slice(&lp.eta_y);
+        qv.fixed_rows_mut::<MODEL_BENDING>(ETA_Z).copy_from_slice(&lp.eta_z);
+        (qv, wv)
+    }
+
+    /// The bending modes treated quasi-statically (by mode index).
+    pub fn quasi_static(&self) -> &[bool; MODEL_BENDING] {
+        &self.quasi_static
+    }
+
+    /// Generalized mass, kg, and frequency, rad/s, of bending mode `b` with
+    /// the schedule `s`: a uniform beam's modal mass with ∫φ² dX = ℓ is the
+    /// whole mass.
+    fn modal_mass_and_frequency(&self, s: &[Rated], b: usize) -> (f64, f64) {
+        (s[q::TOTAL].value, 2.0 * std::f64::consts::PI * self.sc.bending.frequencies_hz[b])
+    }
+
     /// The model's parameters and rates from the schedule, with the slosh
     /// damping `c = 2 ζ ms L² ω`, `ω = √(a/L)` at axial specific force `a`.
     pub fn parameters(&self, s: &[Rated], axial: f64) -> (LauncherParameters, LauncherRates) {
@@ -369,10 +432,8 @@ impl Flight {
                 }
             }
         }
-        for (b, f) in sc.bending.frequencies_hz.iter().enumerate() {
-            // modal mass of a uniform beam with ∫φ² dX = ℓ: the whole mass
-            p.Mb[b] = s[q::TOTAL].value;
-            p.wb[b] = 2.0 * std::f64::consts::PI * f;
+        for b in 0..sc.bending.frequencies_hz.len() {
+            (p.Mb[b], p.wb[b]) = self.modal_mass_and_frequency(s, b);
             p.zb[b] = sc.bending.damping_ratio;
         }
         (p, r)
@@ -391,7 +452,7 @@ impl Flight {
         let lp = closed_loop(&self.sc, &frozen, &Self::loop_state(x), None);
         let (p, r) = self.parameters(&s, lp.axial_acceleration.max(1.0));
         let u = Self::inputs(&lp, &g_ned);
-        let (qv, wv) = Self::model_state(x);
+        let (qv, wv) = Self::model_state_with(x, &lp);
         let mut out = Vec::new();
         let to_value = |v: serde_json::Result<serde_json::Value>| v.unwrap_or(serde_json::Value::Null);
         let params = to_value(serde_json::to_value(&p));

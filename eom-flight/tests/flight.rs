@@ -8,7 +8,7 @@ use eom_flight::guidance::Steering;
 use eom_flight::history::{CaseRun, columns, write_csv};
 use eom_flight::run::{fly_case, steering};
 use eom_flight::scenario::Scenario;
-use eom_flight::sim::{Flight, U};
+use eom_flight::sim::{ETA_Y, ETA_Z, Flight, NQ, U};
 use eom_flight::summary::case_summary;
 use eom_flight::vehicle::mass_model as vehicle_of;
 use eom_runtime::System;
@@ -166,7 +166,15 @@ fn hinge_load_is_the_frozen_reaction_plus_the_sloshing_part_at_every_output() {
     // hanging positions' acceleration, the sloshing part from the swings';
     // they add up only where each bob obeys its pendulum equation, elastic
     // hinge motion included.
-    for name in ["nominal", "wind", "elastic_wind", "no_slosh", "no_slosh_wind", "elastic_no_slosh_wind"] {
+    for name in [
+        "nominal",
+        "wind",
+        "elastic_wind",
+        "no_slosh",
+        "no_slosh_wind",
+        "elastic_no_slosh_wind",
+        "elastic_wind_quasi_static",
+    ] {
         let r = run(name);
         for plane in ["pitch", "yaw"] {
             let h = r.column(&format!("hinge_moment_{plane}_nm"));
@@ -286,4 +294,80 @@ fn the_same_scenario_gives_the_same_csv_bit_for_bit() {
     assert!(!ba.is_empty() && ba == bb);
     assert_eq!(String::from_utf8_lossy(&ba).lines().next().map(|l| l.split(',').count()), Some(columns().len()));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The quasi-static (residualized) second bending mode of
+/// `elastic_wind_quasi_static` solves its defining equation at a state
+/// where every load is present (max q, gust, gimbal deflected): the static
+/// deflection `M ω² η = Q(η)`, with the modal force `Q` recomputed at that
+/// η by the dynamic case's loop (which solves nothing) and the stiffness
+/// from the total mass and the scenario's 8.4 Hz.
+#[test]
+fn a_quasi_static_mode_holds_the_static_deflection_of_its_loads() {
+    let sc = scenario();
+    let (qs, x) = eom_flight::run::state_at(&sc, "elastic_wind_quasi_static", 74.5).unwrap_or_else(|e| panic!("{e}"));
+    let t = 74.5;
+    // its state holds the mode at rest at zero
+    assert_eq!(qs.quasi_static(), &[false, true]);
+    for c in [ETA_Y + 1, ETA_Z + 1, NQ + ETA_Y, NQ + ETA_Z] {
+        assert_eq!(x[c], 0.0, "state component {c}");
+    }
+    let mut dx = vec![0.0; x.len()];
+    let d = qs.evaluate(t, &x, &mut dx).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((dx[ETA_Z + 1], dx[NQ + ETA_Z]), (0.0, 0.0));
+    let eta = [d.eta[0][1], d.eta[1][1]];
+    assert!(eta[1].abs() > 1e-5, "a deflection at max q: {eta:?}");
+    // the dynamic model at the same state with the deflection put in
+    let elastic = sc.cases.iter().find(|c| c.name == "elastic_wind").unwrap_or_else(|| panic!("no elastic_wind"));
+    let dynamic = Flight::new(&sc, elastic, guidance().clone()).unwrap_or_else(|e| panic!("{e}"));
+    let mut xd = x.clone();
+    xd[ETA_Y + 1] = eta[0];
+    xd[ETA_Z + 1] = eta[1];
+    let s = dynamic.schedule().at(t);
+    let (frozen, _) = dynamic.frozen(t, &xd, &s);
+    let lp = eom_flight::closed_loop::closed_loop(&sc, &frozen, &Flight::loop_state(&xd), None);
+    let omega = 2.0 * std::f64::consts::PI * sc.bending.frequencies_hz[1];
+    let k = d.mass * omega * omega;
+    for (plane, q) in [lp.modal_y[1], lp.modal_z[1]].into_iter().enumerate() {
+        assert!(
+            (k * eta[plane] - q).abs() <= 1e-10 * q.abs().max(1.0),
+            "plane {plane}: k η = {} vs Q = {q}",
+            k * eta[plane]
+        );
+    }
+    // the dynamic first mode is the state's in both
+    assert_eq!(d.eta[1][0], x[ETA_Z]);
+}
+
+/// Residualizing the 8.4 Hz mode keeps what bending does below the
+/// structural modes: in the rigid-body, control and slosh responses and in
+/// the dynamic 3 Hz mode, the quasi-static case stays within 15 % of the
+/// difference bending makes (rigid against elastic, both dynamic), at a
+/// third of the evaluations (Dormand–Prince no longer follows the mode).
+#[test]
+fn residualizing_the_second_mode_keeps_the_response_below_the_structural_modes() {
+    let (full, rigid, qs) = (run("elastic_wind"), run("wind"), run("elastic_wind_quasi_static"));
+    let max_diff = |a: &[f64], b: &[f64]| a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    for col in ["q_radps", "alpha_deg", "w_mps", "delta_p_deg", "psi_z_0_0_deg", "psi_z_1_0_deg", "eta_z_0_m"] {
+        let (f, r, q) = (full.column(col), rigid.column(col), qs.column(col));
+        assert_eq!(f.len(), q.len(), "{col}");
+        let bending = max_diff(&f, &r);
+        let error = max_diff(&f, &q);
+        assert!(bending > 0.0, "{col}: bending changes nothing");
+        assert!(error <= 0.15 * bending, "{col}: quasi-static error {error:e} against bending's effect {bending:e}");
+    }
+    assert!(
+        (qs.stats.rhs_evals as f64) < 0.4 * full.stats.rhs_evals as f64,
+        "evaluations: quasi-static {} against dynamic {}",
+        qs.stats.rhs_evals,
+        full.stats.rhs_evals
+    );
+}
+
+#[test]
+fn the_frozen_time_linearization_refuses_quasi_static_modes() {
+    let sc = scenario();
+    let (qs, x) = eom_flight::run::state_at(&sc, "elastic_wind_quasi_static", 10.0).unwrap_or_else(|e| panic!("{e}"));
+    let e = eom_flight::stability::linearize::linearize(&qs, 10.0, &x).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains("dynamic bending modes only"), "{e}");
 }

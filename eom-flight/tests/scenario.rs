@@ -28,11 +28,29 @@ fn says(text: &str, parts: &[&str]) {
 #[test]
 fn the_paper_scenario_is_valid() {
     let s = Scenario::from_toml(PAPER_SCENARIO).unwrap_or_else(|e| panic!("{e:?}"));
-    assert_eq!(s.cases.len(), 6);
+    assert_eq!(s.cases.len(), 7);
     // the file in the repository is the one built in
     let file = std::fs::read_to_string(format!("{}/../scenarios/paper-launcher.toml", env!("CARGO_MANIFEST_DIR")))
         .unwrap_or_default();
     assert_eq!(file, PAPER_SCENARIO);
+}
+
+#[test]
+fn quasi_static_modes_name_existing_modes_of_an_elastic_case() {
+    // the first case (nominal) is rigid
+    says(
+        &edited("elasticity = false\n", "elasticity = false\nquasi_static_modes = [1]\n"),
+        &["cases[0].quasi_static_modes", "no modes for a rigid case"],
+    );
+    says(
+        &edited("quasi_static_modes = [1]", "quasi_static_modes = [2]"),
+        &["cases[6].quasi_static_modes[0]", "below 2"],
+    );
+    says(
+        &edited("quasi_static_modes = [1]", "quasi_static_modes = [1, 1]"),
+        &["quasi_static_modes[1]", "not named before"],
+    );
+    says(&edited("quasi_static_modes = [1]", "quasi_static_modes = [-1]"), &["quasi_static_modes"]);
 }
 
 #[test]

@@ -103,6 +103,13 @@ pub fn linearize(flight: &Flight, t: f64, x: &[f64]) -> Result<Linearization, Ev
     if x.len() != NX || x.iter().any(|v| !v.is_finite()) {
         return Err(EvalError::NonFinite { what: "state".into() });
     }
+    if flight.quasi_static().contains(&true) {
+        return Err(EvalError::Callback(format!(
+            "case `{}`: the frozen-time linearization takes dynamic bending modes only (quasi-static modes {:?})",
+            flight.case().name,
+            flight.case().quasi_static_modes
+        )));
+    }
     let sc = flight.scenario();
     let s = flight.schedule().at(t);
     let (frozen, g) = flight.frozen(t, x, &s);

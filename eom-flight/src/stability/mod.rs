@@ -44,7 +44,13 @@ use std::path::Path;
 
 /// The analysis configurations: `(name, case)`.
 pub fn configurations() -> Vec<(&'static str, Case)> {
-    let case = |name: &str, slosh| Case { name: name.into(), slosh, wind: false, elasticity: true };
+    let case = |name: &str, slosh| Case {
+        name: name.into(),
+        slosh,
+        wind: false,
+        elasticity: true,
+        quasi_static_modes: vec![],
+    };
     vec![("slosh", case("stability_slosh", true)), ("no_slosh", case("stability_no_slosh", false))]
 }
 
