@@ -54,7 +54,7 @@ fn eom_fly_writes_every_case_the_summary_and_the_figures() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap_or_default())
             .unwrap_or_default();
-    assert_eq!(summary["cases"].as_array().map(|a| a.len()), Some(6));
+    assert_eq!(summary["cases"].as_array().map(|a| a.len()), Some(sc.cases.len()));
     assert!(summary["sloshing_moment_wind_ratio"].as_f64().is_some_and(|r| r > 1.0));
     assert_eq!(summary["sweep"].as_array().map(|a| a.len()), Some(6));
     let sweep = std::fs::read_to_string(out.join("sweep.csv")).unwrap_or_default();

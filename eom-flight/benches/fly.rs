@@ -22,7 +22,7 @@ fn fly(c: &mut Criterion) {
     let st = steering(&sc).unwrap_or_else(|e| panic!("{e}"));
     let mut g = c.benchmark_group("fly");
     g.sample_size(10);
-    for name in ["wind", "elastic_wind"] {
+    for name in ["wind", "elastic_wind", "elastic_wind_quasi_static"] {
         let i = sc.cases.iter().position(|c| c.name == name).unwrap_or(0);
         if let Ok(run) = fly_case(&sc, &sc.cases[i], &st, &mut |_| {}) {
             println!(

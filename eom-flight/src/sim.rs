@@ -128,6 +128,9 @@ pub struct Flight {
     wind: Wind,
     steering: Steering,
     modes: Vec<Mode>,
+    /// Mode shapes and slopes at the thrust point and the shapes at the
+    /// centre of pressure (fixed points of the structure): [`Frozen`]'s.
+    at_thrust: [[f64; MODEL_BENDING]; 3],
     sc: Scenario,
     locked: [bool; NV],
     quasi_static: [bool; MODEL_BENDING],
@@ -151,13 +154,21 @@ impl Flight {
             };
         }
         let wind = if case.wind { sc.wind.clone() } else { Wind::default() };
+        let modes: Vec<Mode> = (0..MODEL_BENDING).map(|i| Mode::free_free(i, sc.vehicle.length)).collect();
+        let (x_e, x_cp) = (sc.propulsion.position, sc.aerodynamics.center_of_pressure);
+        let at_thrust = [
+            std::array::from_fn(|b| modes[b].shape(x_e)),
+            std::array::from_fn(|b| modes[b].slope(x_e)),
+            std::array::from_fn(|b| modes[b].shape(x_cp)),
+        ];
         Ok(Flight {
             case: case.clone(),
             schedule,
             earth: Earth::at(sc.site.latitude_deg.to_radians()),
             wind,
             steering,
-            modes: (0..MODEL_BENDING).map(|i| Mode::free_free(i, sc.vehicle.length)).collect(),
+            modes,
+            at_thrust,
             sc: sc.clone(),
             locked,
             quasi_static,
@@ -299,7 +310,7 @@ impl Flight {
         let air = us76(altitude);
         let wind_ned = self.wind.at(altitude);
         let x_cm = s[q::CM].value;
-        let (pr, a) = (&self.sc.propulsion, &self.sc.aerodynamics);
+        let pr = &self.sc.propulsion;
         let mut f = Frozen {
             x_cm,
             mass: s[q::TOTAL].value,
@@ -316,10 +327,8 @@ impl Flight {
             altitude,
         };
         if self.case.elasticity {
-            for (b, m) in self.modes.iter().enumerate() {
-                f.shape_thrust[b] = m.shape(pr.position);
-                f.slope_thrust[b] = m.slope(pr.position);
-                f.shape_cp[b] = m.shape(a.center_of_pressure);
+            [f.shape_thrust, f.slope_thrust, f.shape_cp] = self.at_thrust;
+            for b in 0..MODEL_BENDING {
                 if self.quasi_static[b] {
                     let (mass, omega) = self.modal_mass_and_frequency(s, b);
                     f.static_stiffness[b] = Some(mass * omega * omega);

@@ -29,14 +29,26 @@ impl Mode {
 
     /// `φ(X)`.
     pub fn shape(&self, x: f64) -> f64 {
-        let s = self.beta * x / self.length;
-        s.cosh() + s.cos() - self.sigma * (s.sinh() + s.sin())
+        let (sh, ch, sn, cs) = self.functions(x);
+        ch + cs - self.sigma * (sh + sn)
     }
 
     /// `φ′(X)`, 1/m.
     pub fn slope(&self, x: f64) -> f64 {
+        let (sh, ch, sn, cs) = self.functions(x);
+        self.beta / self.length * (sh - sn - self.sigma * (ch + cs))
+    }
+
+    /// `sinh s, cosh s, sin s, cos s` at `s = βX/ℓ`, from one exponential
+    /// and one `sin_cos` (the flight evaluates the shapes at every hinge
+    /// in every evaluation). `0 ≤ s ≤ βℓ < 11` on the beam, where
+    /// `(eˢ − e⁻ˢ)/2` loses nothing that matters beside `cos s ≈ 1`.
+    fn functions(&self, x: f64) -> (f64, f64, f64, f64) {
         let s = self.beta * x / self.length;
-        self.beta / self.length * (s.sinh() - s.sin() - self.sigma * (s.cosh() + s.cos()))
+        let e = s.exp();
+        let r = 1.0 / e;
+        let (sn, cs) = s.sin_cos();
+        (0.5 * (e - r), 0.5 * (e + r), sn, cs)
     }
 }
 
