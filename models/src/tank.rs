@@ -168,16 +168,33 @@ pub fn impulsive_pitch_inertia_of<D: DualNum<Primitive = f64> + Copy>(
     let (r, h) = (radius, depth);
     let m = h * (density * std::f64::consts::PI * r * r);
     let mut sum = D::from(0.0);
+    // Deep terms (k h > DEEP: tanh = 1, sech = 0 to the last bit) are
+    // `(−h²/(4k) − h/(2k²) + 4/k³)/(ξ² − 1)`: summed as three f64 series
+    // times powers of h (most of the 400 terms; exact derivatives).
+    let mut deep = [0.0; 3];
     for &xi in xis {
         let k = xi / r;
+        if k * h.re() > DEEP {
+            let c = 1.0 / (xi * xi - 1.0);
+            deep[0] += c / (4.0 * k);
+            deep[1] += c / (2.0 * k * k);
+            deep[2] += c * 4.0 / (k * k * k);
+            continue;
+        }
         let kh = h * k;
         let t = tanh_of(kh);
         let sech = sech_of(kh);
         let x = -(h * h * t) / (4.0 * k) - h / (2.0 * k * k) - h * sech * (2.0 / (k * k)) + t * (4.0 / (k * k * k));
         sum += x / (xi * xi - 1.0);
     }
+    sum += -(h * h * deep[0]) - h * deep[1] + deep[2];
     m * (h * h / 12.0 - r * r / 8.0) + m / h * sum * 2.0
 }
+
+/// `k h` above which a series term of the tank is *deep*: `tanh(k h)`,
+/// `tanh(k h / 2)` are 1 and `sech(k h)` is 0 to the last bit (see
+/// [`tanh_of`], [`sech_of`]), so the term is a polynomial in the depth.
+const DEEP: f64 = 40.0;
 
 /// The fixed mass's pitch inertia about its own position, kg m², for a
 /// depth given as a dual number: `I_imp − m_0 H_0² + Σ_{n>N} m_n (H_n − L_n)²`
@@ -195,10 +212,23 @@ pub fn fixed_pitch_inertia_of<D: DualNum<Primitive = f64> + Copy>(
 ) -> D {
     let liquid_mass = depth * (density * std::f64::consts::PI * radius * radius);
     let mut rigid_modes = D::from(0.0);
+    // A deep mode ([`DEEP`]) has `m_n = 2 ρ π R³/(ξ (ξ² − 1))` (independent
+    // of the depth), `L_n = 1/k` and `H_n − L_n = h/2 − 2/k`: its term
+    // `m_n (h/2 − 2/k)²` is summed as three f64 series times powers of h.
+    let mut deep = [0.0; 3];
     for &xi in xis.iter().skip(kept) {
+        let k = xi / radius;
+        if k * depth.re() > DEEP {
+            let m = 2.0 * density * std::f64::consts::PI * radius.powi(3) / (xi * (xi * xi - 1.0));
+            deep[0] += m / 4.0;
+            deep[1] += 2.0 * m / k;
+            deep[2] += 4.0 * m / (k * k);
+            continue;
+        }
         let (m, l, hinge) = mode_of(radius, depth, liquid_mass, xi);
         rigid_modes += m * (hinge - l) * (hinge - l);
     }
+    rigid_modes += depth * depth * deep[0] - depth * deep[1] + deep[2];
     impulsive_pitch_inertia_of(radius, depth, density, xis) - m0 * h0 * h0 + rigid_modes
 }
 

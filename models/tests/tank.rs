@@ -262,3 +262,34 @@ fn the_frozen_model_has_the_rigid_lid_inertia_with_any_number_of_modes() {
         assert!(model.fixed.inertia > earlier, "{} vs {earlier}", model.fixed.inertia);
     }
 }
+
+/// The depth derivatives that the schedule takes from dual numbers (the
+/// mass properties' rates as a tank drains) against central differences of
+/// the plain values, at depths from shallow (no term of the 400-term series
+/// deep) to deep (nearly all of them summed in closed form).
+#[test]
+fn the_inertias_depth_derivatives_are_those_of_finite_differences() {
+    use eom_models::tank::{fixed_pitch_inertia_of, impulsive_pitch_inertia_of};
+    use num_dual::Dual2_64;
+    let xis = j1_prime_zeros(400);
+    let (r, rho) = (0.65, 1000.0);
+    let (m0, h0) = (350.0, -0.2);
+    for h in [0.05, 0.3, 0.65, 1.3, 5.25] {
+        let imp = |h: f64| impulsive_pitch_inertia_of(r, h, rho, &xis);
+        let fix = |h: f64| fixed_pitch_inertia_of(r, h, rho, &xis, 3, m0, h0);
+        let hd = Dual2_64::new(h, 1.0, 0.0);
+        let (md, h0d) = (Dual2_64::from(m0), Dual2_64::from(h0));
+        let duals =
+            [impulsive_pitch_inertia_of(r, hd, rho, &xis), fixed_pitch_inertia_of(r, hd, rho, &xis, 3, md, h0d)];
+        for (f, d) in [(&imp as &dyn Fn(f64) -> f64, duals[0]), (&fix, duals[1])] {
+            assert!((d.re - f(h)).abs() <= 1e-13 * f(h).abs(), "value at h = {h}");
+            let e = 1e-4 * h;
+            let first = (f(h + e) - f(h - e)) / (2.0 * e);
+            let second = (f(h + e) - 2.0 * f(h) + f(h - e)) / (e * e);
+            // central differences: truncation ~ e² f‴, rounding ~ ε f / e (and / e²)
+            let scale = f(h).abs() / h;
+            assert!((d.v1 - first).abs() <= 1e-7 * scale.max(first.abs()), "h = {h}: {} vs {first}", d.v1);
+            assert!((d.v2 - second).abs() <= 1e-4 * (scale / h).max(second.abs()), "h = {h}: {} vs {second}", d.v2);
+        }
+    }
+}
