@@ -25,10 +25,7 @@ pub use eom_runtime as runtime;
 pub use eom_runtime::{Compiled, Energy, Method, Model, Options, SimError, System, integrate};
 pub use eom_symbolic as symbolic;
 
-/// Paths that generated code uses; not part of the public API.
+/// Paths that generated code uses ([`eom_core::__private`]); not part of
+/// the public API.
 #[doc(hidden)]
-pub mod __private {
-    pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, solve_planned};
-    pub use nalgebra;
-    pub use serde;
-}
+pub use eom_core::__private;

@@ -44,13 +44,10 @@ pub mod summary;
 pub mod table;
 pub mod vehicle;
 
-/// Paths that generated code uses; not part of the public API.
+/// Paths that generated code uses ([`eom_core::__private`]); not part of
+/// the public API.
 #[doc(hidden)]
-pub mod __private {
-    pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, solve_planned};
-    pub use nalgebra;
-    pub use serde;
-}
+pub use eom_core::__private;
 
 /// The paper's launcher scenario, built into the binary
 /// (`scenarios/paper-launcher.toml`).

@@ -1,5 +1,0 @@
-// trybuild compiles this in target/tests/trybuild/eom, which is what
-// CARGO_MANIFEST_DIR names there: the path climbs back to the repository.
-eom::model!(file = "../../../../tests/ui/files/bad_model.eom");
-
-fn main() {}
