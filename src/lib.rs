@@ -19,13 +19,9 @@ pub mod fmu;
 pub mod interp;
 pub mod state;
 
+/// The macro, the runtime and the paths generated code uses
+/// (`__private`): eom-core's, re-exported as they are, so this package and
+/// the small facade name the same items.
+pub use eom_core::*;
 pub use eom_flight as flight;
-pub use eom_macros::model;
-pub use eom_runtime as runtime;
-pub use eom_runtime::{Compiled, Energy, Method, Model, Options, SimError, System, integrate};
 pub use eom_symbolic as symbolic;
-
-/// Paths that generated code uses ([`eom_core::__private`]); not part of
-/// the public API.
-#[doc(hidden)]
-pub use eom_core::__private;

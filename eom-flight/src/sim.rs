@@ -130,7 +130,7 @@ pub struct Flight {
     modes: Vec<Mode>,
     /// Mode shapes and slopes at the thrust point and the shapes at the
     /// centre of pressure (fixed points of the structure): [`Frozen`]'s.
-    at_thrust: [[f64; MODEL_BENDING]; 3],
+    fixed_point_shapes: [[f64; MODEL_BENDING]; 3],
     sc: Scenario,
     locked: [bool; NV],
     quasi_static: [bool; MODEL_BENDING],
@@ -156,7 +156,7 @@ impl Flight {
         let wind = if case.wind { sc.wind.clone() } else { Wind::default() };
         let modes: Vec<Mode> = (0..MODEL_BENDING).map(|i| Mode::free_free(i, sc.vehicle.length)).collect();
         let (x_e, x_cp) = (sc.propulsion.position, sc.aerodynamics.center_of_pressure);
-        let at_thrust = [
+        let fixed_point_shapes = [
             std::array::from_fn(|b| modes[b].shape(x_e)),
             std::array::from_fn(|b| modes[b].slope(x_e)),
             std::array::from_fn(|b| modes[b].shape(x_cp)),
@@ -168,7 +168,7 @@ impl Flight {
             wind,
             steering,
             modes,
-            at_thrust,
+            fixed_point_shapes,
             sc: sc.clone(),
             locked,
             quasi_static,
@@ -327,7 +327,7 @@ impl Flight {
             altitude,
         };
         if self.case.elasticity {
-            [f.shape_thrust, f.slope_thrust, f.shape_cp] = self.at_thrust;
+            [f.shape_thrust, f.slope_thrust, f.shape_cp] = self.fixed_point_shapes;
             for b in 0..MODEL_BENDING {
                 if self.quasi_static[b] {
                     let (mass, omega) = self.modal_mass_and_frequency(s, b);
