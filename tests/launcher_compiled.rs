@@ -6,7 +6,9 @@ mod common;
 use common::*;
 use eom::runtime::{Compiled, Method, Options, System, integrate};
 
-eom::model!(file = "models/launcher.eom");
+// The paper's 2 × 3 × 2 is the flight's own compilation (the eom-launcher
+// crate, models/launcher/), not a second expansion of the same file.
+use eom::flight::launcher::{Launcher, LauncherInputs, LauncherParameters, LauncherRates};
 eom::model!(file = "tests/models/launcher_1x1.eom");
 eom::model!(file = "tests/models/launcher_3x4.eom");
 

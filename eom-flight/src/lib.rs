@@ -9,7 +9,7 @@
 //! * [`propulsion`], [`aerodynamics`]: engine and aerodynamic forces;
 //! * [`guidance`], [`control`]: the commanded attitude and the gimbal law;
 //! * [`sim`]: one flight as a first-order system around the compiled
-//!   launcher model ([`launcher`]); [`slosh`]: the liquid's loads on the
+//!   launcher model ([`launcher`], the `eom-launcher` crate); [`slosh`]: the liquid's loads on the
 //!   structure (hinge load, frozen-liquid reaction, sloshing part);
 //! * [`run`]: the design flight, all cases and the damping sweep;
 //!   [`history`]: the CSV time histories; [`summary`]: figures of merit and
@@ -17,10 +17,6 @@
 //! * [`stability`]: frozen-time stability along the trajectory;
 //!   [`dispersion`]: dispersion (Monte Carlo) campaigns;
 //! * [`table`]: piecewise-linear tables.
-
-// The generated launcher code names the runtime through `::eom::__private`
-// (the facade's path); inside this crate that path is this crate's own.
-extern crate self as eom;
 
 pub mod aerodynamics;
 pub mod closed_loop;
@@ -43,11 +39,6 @@ pub mod stability;
 pub mod summary;
 pub mod table;
 pub mod vehicle;
-
-/// Paths that generated code uses ([`eom_core::__private`]); not part of
-/// the public API.
-#[doc(hidden)]
-pub use eom_core::__private;
 
 /// The paper's launcher scenario, built into the binary
 /// (`scenarios/paper-launcher.toml`).

@@ -159,6 +159,15 @@ fn data_struct(name: &Ident, doc: &str, fields: &[(String, TokenStream, TokenStr
     }
 }
 
+/// Largest evaluation (operations after CSE) whose `dynamics` and
+/// `solve_mass` are marked `#[inline]`. A small model's evaluation costs
+/// tens of nanoseconds, where the call and the copies of its result are
+/// worth removing (the 16-link cart: 1 283 operations, `eom derive`); a
+/// large one (the 2×3×2 launcher: 4 478) would only be compiled again in
+/// every crate that calls it, as the launcher's was in three builds of
+/// the test suite (docs/speed.md "Test suite").
+pub const INLINE_OPS: usize = 2000;
+
 /// Generates the Rust items for derived equations.
 pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
     let lin = if opts.linearize { linearize_fn(eq) } else { inputs_consts(eq) };
@@ -205,6 +214,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
         v
     });
     let (body, outs) = emit_tape(eq, &tape);
+    let inline = if tape.op_count() <= INLINE_OPS { quote!(#[inline]) } else { quote!() };
     let mut m_sets = Vec::new();
     for i in 0..nv {
         for j in 0..nv {
@@ -292,7 +302,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
                 .as_ref()
             }
             #[allow(unused_variables, clippy::all)]
-            #[inline]
+            #inline
             fn dynamics(
                 t: f64,
                 q: &#pr::nalgebra::SVector<f64, #nq>,
@@ -311,7 +321,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
             /// `M a = f` by the LDLᵀ factorization over `MASS_PATTERN`,
             /// written out at derivation time (`eom_symbolic::factor`).
             #[allow(unused_variables, unused_mut, clippy::all)]
-            #[inline]
+            #inline
             fn solve_mass(
                 mass: &#pr::nalgebra::SMatrix<f64, #nv, #nv>,
                 forces: &#pr::nalgebra::SVector<f64, #nv>,

@@ -1,0 +1,17 @@
+//! The launcher model of `models/launcher.eom` (2 tanks × 3 slosh modes × 2
+//! planes, 2 bending modes per plane), compiled by the macro with its
+//! Jacobians (`linearize`, for the frozen-time stability analysis).
+//!
+//! A crate of its own so that the generated functions compile once: the
+//! flight (`eom-flight`, which re-exports this crate as its `launcher`
+//! module), its unit tests, the FMUs and the command all link this
+//! compilation instead of expanding the model again (docs/speed.md "Test
+//! suite"). Editing `models/launcher.eom` recompiles this crate and, through
+//! it, what uses the model.
+#![allow(missing_docs)]
+
+eom::model!(file = "../launcher.eom", linearize);
+
+/// The text of `models/launcher.eom`, the model compiled here (for the
+/// interpreter: `eom state` names its state files' keys after it).
+pub const MODEL_TEXT: &str = include_str!("../../launcher.eom");
