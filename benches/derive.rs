@@ -38,7 +38,7 @@ fn derive(c: &mut Criterion) {
     let mut g = c.benchmark_group("derive");
     g.sample_size(10);
     for path in MODELS {
-        let src = std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))).unwrap_or_default();
+        let src = std::fs::read_to_string(format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"))).unwrap_or_default();
         let name = path.rsplit('/').next().unwrap_or(path).trim_end_matches(".eom");
         if let Ok(eq) = eom_symbolic::equations::derive_text(&src) {
             let k = eq.counts();

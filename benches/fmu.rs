@@ -19,7 +19,7 @@ use nalgebra::SVector;
 use std::hint::black_box;
 
 fn fmu(c: &mut Criterion) {
-    let root = env!("CARGO_MANIFEST_DIR");
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
     let text = std::fs::read_to_string(format!("{root}/models/states/launcher.json")).expect("bundled state");
     let it = Interpreter::from_text(eom::flight::launcher::MODEL_TEXT).expect("launcher derives");
     let point = eom::state::parse_state(&it.eq, &text).expect("state");

@@ -12,43 +12,43 @@ use nalgebra::SVector;
 use std::hint::black_box;
 
 mod m {
-    eom::model!(file = "models/examples/cart_pole.eom");
-    eom::model!(file = "models/examples/double_pendulum.eom");
-    eom::model!(file = "models/examples/slosh_cart.eom");
+    eom::model!(file = "../models/examples/cart_pole.eom");
+    eom::model!(file = "../models/examples/double_pendulum.eom");
+    eom::model!(file = "../models/examples/slosh_cart.eom");
 }
 mod b {
-    eom::model!(file = "models/examples/rigid_body.eom", linearize);
-    eom::model!(file = "models/examples/rigid_body_quat.eom");
-    eom::model!(file = "models/bodies/planar_pendulum.eom", linearize);
+    eom::model!(file = "../models/examples/rigid_body.eom", linearize);
+    eom::model!(file = "../models/examples/rigid_body_quat.eom");
+    eom::model!(file = "../models/bodies/planar_pendulum.eom", linearize);
 }
 mod l {
-    eom::model!(file = "models/launcher.eom");
-    eom::model!(file = "tests/models/launcher_1x1.eom");
-    eom::model!(file = "tests/models/launcher_3x4.eom");
-    eom::model!(file = "tests/models/launcher_4x6.eom");
+    eom::model!(file = "../models/launcher.eom");
+    eom::model!(file = "../tests/models/launcher_1x1.eom");
+    eom::model!(file = "../tests/models/launcher_3x4.eom");
+    eom::model!(file = "../tests/models/launcher_4x6.eom");
 }
 mod c2 {
-    eom::model!(file = "models/chain/chain2.eom");
+    eom::model!(file = "../models/chain/chain2.eom");
 }
 mod c4 {
-    eom::model!(file = "models/chain/chain4.eom");
+    eom::model!(file = "../models/chain/chain4.eom");
 }
 mod c8 {
-    eom::model!(file = "models/chain/chain8.eom");
+    eom::model!(file = "../models/chain/chain8.eom");
 }
 mod c16 {
-    eom::model!(file = "models/chain/chain16.eom");
+    eom::model!(file = "../models/chain/chain16.eom");
 }
 // The n-link pendulum on a cart, as compared with PyDy's and CasADi's
 // generated C in issue 13.
 mod k4 {
-    eom::model!(file = "models/chain/cart4.eom");
+    eom::model!(file = "../models/chain/cart4.eom");
 }
 mod k8 {
-    eom::model!(file = "models/chain/cart8.eom");
+    eom::model!(file = "../models/chain/cart8.eom");
 }
 mod k16 {
-    eom::model!(file = "models/chain/cart16.eom");
+    eom::model!(file = "../models/chain/cart16.eom");
 }
 
 fn bench_model<M: Model<NQ, NV>, const NQ: usize, const NV: usize>(

@@ -1,7 +1,6 @@
 //! The `eom` command, run as a user runs it.
 
-mod common;
-use common::model_path;
+use crate::common::model_path;
 use std::process::Command;
 
 fn eom(args: &[&str]) -> (i32, String, String) {

@@ -2,8 +2,7 @@
 //! Each model is evaluated at random states; `M` and `f` must match the
 //! hand derivation to rounding.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 const TOL: f64 = 1e-12;
 

@@ -3,8 +3,7 @@
 //! this repository keeps identical copies under models/examples so a clone
 //! without ../shared tests them too.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 const ORDINARY: [&str; 4] = ["cart_pole", "double_pendulum", "reel_pendulum", "slosh_cart"];
 const QUASI: [&str; 2] = ["rigid_body", "rigid_body_quat"];

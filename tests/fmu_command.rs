@@ -2,8 +2,7 @@
 //! what the model says by hand; bad input. (fmpy imports and simulates the
 //! FMUs in `.ci/run`: tests/fmu/check_fmus.py.)
 
-mod common;
-use common::model_path;
+use crate::common::model_path;
 use std::collections::BTreeMap;
 use std::io::Read;
 use std::process::Command;

@@ -2,8 +2,7 @@
 //! Newton–Euler equations of a rigid body, the same body by plain Lagrange
 //! in Euler angles, and a planar body with a pendulum by Newton–Euler.
 
-mod common;
-use common::*;
+use crate::common::*;
 use eom::interp::Interpreter;
 use eom::state::Point;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};

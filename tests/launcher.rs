@@ -1,8 +1,7 @@
 //! The launcher model (models/launcher.eom): structure, mass accounting, and
 //! its reduction to the rigid body of step 2 without tanks and modes.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 fn launcher_text() -> String {
     std::fs::read_to_string(model_path("models/launcher.eom")).unwrap_or_default()

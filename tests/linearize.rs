@@ -1,8 +1,7 @@
 //! Symbolic Jacobians against central finite differences of the equations,
 //! for every example model, interpreted and compiled.
 
-mod common;
-use common::*;
+use crate::common::*;
 use eom::interp::{Interpreter, Linearizer};
 use eom::state::Point;
 use nalgebra::{DMatrix, DVector, SVector};

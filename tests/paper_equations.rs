@@ -22,8 +22,7 @@
 //! comparison points (their rates are zero), as in the paper's Eqs. (17)–(22);
 //! the inertia rates der(Ixx), der(Iyy), der(Izz) are not (the paper's İ).
 
-mod common;
-use common::*;
+use crate::common::*;
 use eom_symbolic::equations::Equations;
 use eom_symbolic::expr::{ExprId, Pool, SymKind};
 use eom_symbolic::series::truncated_equations;

@@ -2,8 +2,7 @@
 //! conservation, the intermediate-axis instability, gimbal lock, and
 //! quaternion attitude through θ = 90°.
 
-mod common;
-use common::{dcm_euler, dcm_quat};
+use crate::common::{dcm_euler, dcm_quat};
 use eom::runtime::{Compiled, EvalError, Method, Options, SimErrorKind, System, integrate};
 use nalgebra::{Matrix3, Vector3};
 

@@ -1,8 +1,7 @@
 //! Truncation of the equations to first order in small quantities, against
 //! a linearization done by hand, and the ε² behaviour of what it drops.
 
-mod common;
-use common::*;
+use crate::common::*;
 use eom_symbolic::expr::SymKind;
 use eom_symbolic::series::truncated_equations;
 use eom_symbolic::tape::eval_expr;
