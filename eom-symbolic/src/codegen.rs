@@ -213,7 +213,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
         v.extend(&eq.margins);
         v
     });
-    let (body, outs) = emit_tape(eq, &tape);
+    let (body, outs) = emit_tape(eq, &tape, &Scope::of(eq, &["t", "q", "w", "p", "r", "u"], false));
     let inline = if tape.op_count() <= INLINE_OPS { quote!(#[inline]) } else { quote!() };
     let mut m_sets = Vec::new();
     for i in 0..nv {
@@ -252,12 +252,12 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
     };
     let margin = margin_of((0..eq.margins.len()).map(|k| &outs[nv * nv + nv + nq + k]).collect());
     let mtape = crate::tape::compile(&m.pool, &eq.margins);
-    let (mbody, mouts) = emit_tape(eq, &mtape);
+    let (mbody, mouts) = emit_tape(eq, &mtape, &Scope::of(eq, &["t", "q", "p", "r"], false));
     let margin_only = margin_of(mouts.iter().collect());
     let groups = eq.norm_groups.iter().map(|g| quote!(&[#(#g),*]));
 
     let etape = crate::tape::compile(&m.pool, &[eq.kinetic, eq.potential, eq.dissipation]);
-    let (ebody, eouts) = emit_tape(eq, &etape);
+    let (ebody, eouts) = emit_tape(eq, &etape, &Scope::of(eq, &["t", "q", "w", "p", "r", "u"], false));
     let (ek, ep, ed) = (&eouts[0], &eouts[1], &eouts[2]);
 
     let coord_names = m.coords.elements.iter().map(|c| c.name.as_str());
@@ -371,7 +371,7 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     let (pn, rn, un, mn) = (&n_names.params, &n_names.rates, &n_names.inputs, &n_names.model);
     let pr = quote!(::eom::__private);
     let tape = crate::tape::compile(&eq.model.pool, &jac.outputs());
-    let (body, outs) = emit_tape(&eq, &tape);
+    let (body, outs) = emit_tape(&eq, &tape, &Scope::of(&eq, &["t", "q", "w", "p", "r", "u", "a"], true));
     let zero = |e: ExprId| eq.model.pool.is_zero(e);
     let outputs = jac.outputs();
     let mut sets = Vec::new();
@@ -512,15 +512,66 @@ impl Temps {
     }
 }
 
+/// Operations of one piece of the Jacobians' function (see [`emit_tape`]).
+/// A body of more than twice this many is emitted as a sequence of
+/// `#[inline(never)]` functions over its scratch array: rustc's memory
+/// grows faster than linearly with a function's size (the 4×6×2 launcher
+/// with its Jacobians, `benches/build_time.sh`, back to back: 188 s and
+/// 16.6 GB as whole functions, 90 s and 4.6 GB with the Jacobians in
+/// pieces; docs/speed.md "Build times"). The pieces share every temporary
+/// through memory, which made the 4×6×2 evaluation (15 787 operations)
+/// 75 % slower when it was cut too; so the evaluations (`dynamics`,
+/// `energy`, `kinematic_margin`) stay whole functions, and only
+/// `jacobian_terms`, which the frozen-time analysis calls once per point,
+/// not once per step, is cut.
+pub const CHUNK_OPS: usize = 4000;
+
+/// What a generated function's body sees: its arguments, by name and type
+/// (`t`, `q`, `w`, `p`, `r`, `u`, `a`), which the pieces of a large body
+/// ([`CHUNK_OPS`]) take as well, and whether a large body is cut.
+struct Scope(Vec<(Ident, TokenStream)>, bool);
+
+impl Scope {
+    /// The arguments named in `names`, of the types every generated function
+    /// gives them; a large body is cut if `pieces`.
+    fn of(eq: &Equations, names: &[&str], pieces: bool) -> Scope {
+        let n = self::names(&eq.model.name);
+        let (nq, nv) = (eq.nq(), eq.nv());
+        let pr = quote!(::eom::__private);
+        let (pn, rn, un) = (&n.params, &n.rates, &n.inputs);
+        Scope(
+            names
+                .iter()
+                .map(|&name| {
+                    let ty = match name {
+                        "t" => quote!(f64),
+                        "q" => quote!(&#pr::nalgebra::SVector<f64, #nq>),
+                        "w" | "a" => quote!(&#pr::nalgebra::SVector<f64, #nv>),
+                        "p" => quote!(&#pn),
+                        "r" => quote!(&#rn),
+                        _ => quote!(&#un),
+                    };
+                    (format_ident!("{}", name), ty)
+                })
+                .collect(),
+            pieces,
+        )
+    }
+}
+
 /// Emits one temporary per arithmetic operation of the tape (see
 /// [`Temps`]); returns the body and, per output, the expression (a
-/// temporary, a literal or a load).
-fn emit_tape(eq: &Equations, tape: &Tape) -> (TokenStream, Vec<TokenStream>) {
+/// temporary, a literal or a load). `scope` is what the body sees; if it
+/// says so, a body of more than 2 × [`CHUNK_OPS`] operations is cut into
+/// functions that take it and the scratch array, called in order.
+fn emit_tape(eq: &Equations, tape: &Tape, scope: &Scope) -> (TokenStream, Vec<TokenStream>) {
     let m = &eq.model;
     let mut val: Vec<TokenStream> = Vec::with_capacity(tape.ops.len());
     let count = tape.ops.iter().filter(|op| !matches!(op, Op::Const(_) | Op::Sym(_))).count();
     let mut temps = Temps::new(count, "tmp");
+    let chunked = scope.1 && temps.scratch.is_some() && count > 2 * CHUNK_OPS;
     let mut body = temps.declare();
+    let mut stmts: Vec<TokenStream> = Vec::new();
     for (i, op) in tape.ops.iter().enumerate() {
         let v = format_ident!("v{}", i);
         let expr = match op {
@@ -636,8 +687,25 @@ fn emit_tape(eq: &Equations, tape: &Tape) -> (TokenStream, Vec<TokenStream>) {
             }
         };
         let (stmt, value) = temps.bind(&v, expr);
-        body.extend(stmt);
+        stmts.push(stmt);
         val.push(value);
+    }
+    if chunked {
+        let scratch = temps.scratch.clone();
+        let params = scope.0.iter().map(|(n, ty)| quote!(#n: #ty));
+        let params = quote!(#(#params,)* #scratch: &mut [f64; #count]);
+        let names: Vec<&Ident> = scope.0.iter().map(|(n, _)| n).collect();
+        for (k, piece) in stmts.chunks(CHUNK_OPS).enumerate() {
+            let f = format_ident!("piece{}", k);
+            body.extend(quote! {
+                #[inline(never)]
+                #[allow(unused_variables, clippy::all)]
+                fn #f(#params) { #(#piece)* }
+                #f(#(#names,)* &mut #scratch);
+            });
+        }
+    } else {
+        body.extend(stmts);
     }
     let outs = tape.outputs.iter().map(|&i| val[i].clone()).collect();
     (body, outs)
@@ -746,4 +814,54 @@ fn stub(ast: &ast::Model) -> TokenStream {
 /// The error of a model file that could not be read.
 pub fn unreadable(path: &str, why: &str) -> Error {
     Error::new(&Loc::None, format!("cannot read model file `{path}`: {why}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The generated functions of the model file `path` (below the
+    /// workspace's root), and the number of pieces each is cut into.
+    fn pieces(path: &str, linearize: bool) -> Vec<(String, usize)> {
+        let file = format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"));
+        let src = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let eq = crate::equations::derive_text(&src).unwrap_or_else(|_| panic!("{file} derives"));
+        let code = generate(&eq, Options { linearize }).to_string();
+        // the text between one `fn NAME (` of the impl and the next
+        let mut out = Vec::new();
+        for name in ["dynamics", "kinematic_margin", "energy", "jacobian_terms"] {
+            if let Some(at) = code.find(&format!("fn {name} (")) {
+                let rest = &code[at + 4..];
+                let end =
+                    ["fn dynamics (", "fn solve_mass (", "fn kinematic_margin (", "fn energy (", "fn linearize ("]
+                        .iter()
+                        .filter_map(|f| rest.find(f))
+                        .min()
+                        .unwrap_or(rest.len());
+                out.push((name.to_string(), rest[..end].matches("fn piece").count()));
+            }
+        }
+        out
+    }
+
+    fn count(of: &[(String, usize)], name: &str) -> usize {
+        of.iter().find(|(n, _)| n == name).map(|(_, c)| *c).unwrap_or_else(|| panic!("no fn {name}"))
+    }
+
+    #[test]
+    fn large_jacobians_are_cut_into_pieces_and_evaluations_are_not() {
+        // the 2×3×2 launcher: its evaluations are whole functions, its
+        // Jacobians (many times more operations) are pieces
+        let paper = pieces("models/launcher.eom", true);
+        assert_eq!(count(&paper, "dynamics"), 0);
+        assert_eq!(count(&paper, "energy"), 0);
+        assert_eq!(count(&paper, "kinematic_margin"), 0);
+        assert!(count(&paper, "jacobian_terms") >= 2, "{paper:?}");
+        // the 3×4×3 launcher's evaluation (8 814 operations) stays whole too
+        let big = pieces("tests/models/launcher_3x4.eom", false);
+        assert_eq!(count(&big, "dynamics"), 0);
+        // a small model's Jacobians are not cut
+        let small = pieces("models/chain/chain16.eom", true);
+        assert!(small.iter().all(|(_, c)| *c == 0), "{small:?}");
+    }
 }
