@@ -213,7 +213,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
         v.extend(&eq.margins);
         v
     });
-    let (body, outs) = emit_tape(eq, &tape, &Scope::of(eq, &["t", "q", "w", "p", "r", "u"], false));
+    let (body, outs) = emit_tape(eq, &tape, None);
     let inline = if tape.op_count() <= INLINE_OPS { quote!(#[inline]) } else { quote!() };
     let mut m_sets = Vec::new();
     for i in 0..nv {
@@ -252,12 +252,12 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
     };
     let margin = margin_of((0..eq.margins.len()).map(|k| &outs[nv * nv + nv + nq + k]).collect());
     let mtape = crate::tape::compile(&m.pool, &eq.margins);
-    let (mbody, mouts) = emit_tape(eq, &mtape, &Scope::of(eq, &["t", "q", "p", "r"], false));
+    let (mbody, mouts) = emit_tape(eq, &mtape, None);
     let margin_only = margin_of(mouts.iter().collect());
     let groups = eq.norm_groups.iter().map(|g| quote!(&[#(#g),*]));
 
     let etape = crate::tape::compile(&m.pool, &[eq.kinetic, eq.potential, eq.dissipation]);
-    let (ebody, eouts) = emit_tape(eq, &etape, &Scope::of(eq, &["t", "q", "w", "p", "r", "u"], false));
+    let (ebody, eouts) = emit_tape(eq, &etape, None);
     let (ek, ep, ed) = (&eouts[0], &eouts[1], &eouts[2]);
 
     let coord_names = m.coords.elements.iter().map(|c| c.name.as_str());
@@ -370,8 +370,19 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     let n_names = names(&eq.model.name);
     let (pn, rn, un, mn) = (&n_names.params, &n_names.rates, &n_names.inputs, &n_names.model);
     let pr = quote!(::eom::__private);
+    // the evaluation point, as every generated function takes it
+    let args = quote! {
+        t: f64,
+        q: &#pr::nalgebra::SVector<f64, #nq>,
+        w: &#pr::nalgebra::SVector<f64, #nv>,
+        p: &#pn,
+        r: &#rn,
+        u: &#un
+    };
+    // jacobian_terms' parameters, which its pieces take too (CHUNK_OPS)
+    let terms_args = quote!(#args, a: &#pr::nalgebra::SVector<f64, #nv>);
     let tape = crate::tape::compile(&eq.model.pool, &jac.outputs());
-    let (body, outs) = emit_tape(&eq, &tape, &Scope::of(&eq, &["t", "q", "w", "p", "r", "u", "a"], true));
+    let (body, outs) = emit_tape(&eq, &tape, Some((&terms_args, &quote!(t, q, w, p, r, u, a))));
     let zero = |e: ExprId| eq.model.pool.is_zero(e);
     let outputs = jac.outputs();
     let mut sets = Vec::new();
@@ -406,15 +417,6 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     let input_names = eq.model.inputs.elements.iter().map(|e| e.name.as_str());
     let terms = quote!(#pr::JacobianTerms<#nq, #nv, #n, #nu>);
     let terms_new = quote!(#pr::JacobianTerms::<#nq, #nv, #n, #nu>);
-    // the evaluation point, as every generated function takes it
-    let args = quote! {
-        t: f64,
-        q: &#pr::nalgebra::SVector<f64, #nq>,
-        w: &#pr::nalgebra::SVector<f64, #nv>,
-        p: &#pn,
-        r: &#rn,
-        u: &#un
-    };
     quote! {
         /// Number of inputs (flattened, in declaration order).
         pub const NU: usize = #nu;
@@ -425,7 +427,7 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
         /// `∂f/∂x − (∂M/∂x) a`, `∂f/∂u − (∂M/∂u) a`, from the symbolic
         /// partials.
         #[allow(unused_variables, unused_mut, clippy::all)]
-        pub fn jacobian_terms(#args, a: &#pr::nalgebra::SVector<f64, #nv>) -> #terms {
+        pub fn jacobian_terms(#terms_args) -> #terms {
             #body
             let mut j = #terms_new {
                 rates_x: #pr::nalgebra::SMatrix::zeros(),
@@ -526,50 +528,22 @@ impl Temps {
 /// not once per step, is cut.
 pub const CHUNK_OPS: usize = 4000;
 
-/// What a generated function's body sees: its arguments, by name and type
-/// (`t`, `q`, `w`, `p`, `r`, `u`, `a`), which the pieces of a large body
-/// ([`CHUNK_OPS`]) take as well, and whether a large body is cut.
-struct Scope(Vec<(Ident, TokenStream)>, bool);
-
-impl Scope {
-    /// The arguments named in `names`, of the types every generated function
-    /// gives them; a large body is cut if `pieces`.
-    fn of(eq: &Equations, names: &[&str], pieces: bool) -> Scope {
-        let n = self::names(&eq.model.name);
-        let (nq, nv) = (eq.nq(), eq.nv());
-        let pr = quote!(::eom::__private);
-        let (pn, rn, un) = (&n.params, &n.rates, &n.inputs);
-        Scope(
-            names
-                .iter()
-                .map(|&name| {
-                    let ty = match name {
-                        "t" => quote!(f64),
-                        "q" => quote!(&#pr::nalgebra::SVector<f64, #nq>),
-                        "w" | "a" => quote!(&#pr::nalgebra::SVector<f64, #nv>),
-                        "p" => quote!(&#pn),
-                        "r" => quote!(&#rn),
-                        _ => quote!(&#un),
-                    };
-                    (format_ident!("{}", name), ty)
-                })
-                .collect(),
-            pieces,
-        )
-    }
-}
-
 /// Emits one temporary per arithmetic operation of the tape (see
 /// [`Temps`]); returns the body and, per output, the expression (a
-/// temporary, a literal or a load). `scope` is what the body sees; if it
-/// says so, a body of more than 2 × [`CHUNK_OPS`] operations is cut into
-/// functions that take it and the scratch array, called in order.
-fn emit_tape(eq: &Equations, tape: &Tape, scope: &Scope) -> (TokenStream, Vec<TokenStream>) {
+/// temporary, a literal or a load). With `pieces`, the parameter list of
+/// the function the body is for and the names of its arguments, a body of
+/// more than 2 × [`CHUNK_OPS`] operations is cut into functions that take
+/// them and the scratch array, called in order.
+fn emit_tape(
+    eq: &Equations,
+    tape: &Tape,
+    pieces: Option<(&TokenStream, &TokenStream)>,
+) -> (TokenStream, Vec<TokenStream>) {
     let m = &eq.model;
     let mut val: Vec<TokenStream> = Vec::with_capacity(tape.ops.len());
     let count = tape.ops.iter().filter(|op| !matches!(op, Op::Const(_) | Op::Sym(_))).count();
     let mut temps = Temps::new(count, "tmp");
-    let chunked = scope.1 && temps.scratch.is_some() && count > 2 * CHUNK_OPS;
+    let pieces = pieces.filter(|_| temps.scratch.is_some() && count > 2 * CHUNK_OPS);
     let mut body = temps.declare();
     let mut stmts: Vec<TokenStream> = Vec::new();
     for (i, op) in tape.ops.iter().enumerate() {
@@ -690,18 +664,15 @@ fn emit_tape(eq: &Equations, tape: &Tape, scope: &Scope) -> (TokenStream, Vec<To
         stmts.push(stmt);
         val.push(value);
     }
-    if chunked {
-        let scratch = temps.scratch.clone();
-        let params = scope.0.iter().map(|(n, ty)| quote!(#n: #ty));
-        let params = quote!(#(#params,)* #scratch: &mut [f64; #count]);
-        let names: Vec<&Ident> = scope.0.iter().map(|(n, _)| n).collect();
+    if let Some((params, names)) = pieces {
+        let scratch = &temps.scratch;
         for (k, piece) in stmts.chunks(CHUNK_OPS).enumerate() {
             let f = format_ident!("piece{}", k);
             body.extend(quote! {
                 #[inline(never)]
                 #[allow(unused_variables, clippy::all)]
-                fn #f(#params) { #(#piece)* }
-                #f(#(#names,)* &mut #scratch);
+                fn #f(#params, #scratch: &mut [f64; #count]) { #(#piece)* }
+                #f(#names, &mut #scratch);
             });
         }
     } else {
