@@ -397,13 +397,13 @@ fn planes_decouple_about_the_planar_nominal() {
     eprintln!("cross-plane coupling {coupling:e}");
     assert!(coupling < 1e-4, "cross-plane coupling {coupling}");
     // every eigenvalue of the joint system is one of a plane's, and back
-    let joint = eom_flight::stability::modes::decompose(&eom_flight::stability::plane::joint_closed(&lin, &f, &x0))
+    let joint = eom_flight::stability::eigen::decompose(&eom_flight::stability::plane::joint_closed(&lin, &f, &x0))
         .unwrap_or_else(|e| panic!("{e}"))
         .0;
     let mut apart = Vec::new();
     for plane in [Plane::Pitch, Plane::Yaw] {
         let sys = plane_system(&lin, &f, &x0, plane);
-        apart.extend(eom_flight::stability::modes::decompose(&sys.closed).unwrap_or_else(|e| panic!("{e}")).0);
+        apart.extend(eom_flight::stability::eigen::decompose(&sys.closed).unwrap_or_else(|e| panic!("{e}")).0);
     }
     assert_eq!(joint.len(), apart.len());
     // distance in units of the allowance max(1e-4 |λ|, 2 Ω_⊕)

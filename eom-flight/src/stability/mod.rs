@@ -26,6 +26,7 @@
 //! here, against slosh periods of 0.7–1.1 s); it says nothing about the
 //! nonlinear limits (actuator saturation, large slosh angles).
 
+pub mod eigen;
 pub mod figures;
 pub mod linearize;
 pub mod modes;

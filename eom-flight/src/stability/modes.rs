@@ -14,9 +14,8 @@
 //! real root has `ζ = 1`, an unstable one `ζ = −1`); one of each complex
 //! pair is kept (`Im λ ≥ 0`).
 
+use super::eigen::decompose;
 use super::plane::{Group, PlaneSystem};
-use faer::Mat;
-use faer::linalg::solvers::Eigen;
 use nalgebra::{Complex, DMatrix};
 
 /// One mode.
@@ -37,29 +36,6 @@ pub struct Mode {
     /// Residue factors of the loop transfer function: `(c u_k)(w_k b)`
     /// (set by [`eigen`] when given the loop's `b` and `c`).
     pub residue: Complex<f64>,
-}
-
-/// Eigenvalues `λ`, right eigenvectors `U` (columns) and left ones `W = U⁻¹`
-/// (rows).
-pub type Decomposition = (Vec<Complex<f64>>, DMatrix<Complex<f64>>, DMatrix<Complex<f64>>);
-
-/// The eigen-decomposition of `a`: every eigenvalue with its right and
-/// left eigenvectors.
-pub fn decompose(a: &DMatrix<f64>) -> Result<Decomposition, String> {
-    let n = a.nrows();
-    if a.iter().any(|v| !v.is_finite()) {
-        return Err("the linearization has non-finite entries".into());
-    }
-    let m = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
-    let evd = Eigen::new_from_real(m.as_ref()).map_err(|e| format!("eigen-decomposition failed: {e:?}"))?;
-    let (u, s) = (evd.U(), evd.S());
-    let lambda: Vec<Complex<f64>> = (0..n).map(|k| s.column_vector()[k]).map(|c| Complex::new(c.re, c.im)).collect();
-    let um = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
-        let c = u[(i, j)];
-        Complex::new(c.re, c.im)
-    });
-    let w = um.clone().try_inverse().ok_or("the eigenvectors are not independent (a defective matrix)")?;
-    Ok((lambda, um, w))
 }
 
 /// The modes of `a` with the groups of `groups` (see the module

@@ -28,7 +28,7 @@
 //!   the phase's distance from −180° at the peak, deg), as in launcher
 //!   control design.
 
-use super::modes::decompose;
+use super::eigen::decompose;
 use super::plane::PlaneSystem;
 use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
