@@ -46,19 +46,40 @@ impl Drop for Guard {
     }
 }
 
+/// Removal passes of [`remove_temporaries`] and the pause between them.
+const PASSES: usize = 20;
+const PAUSE: std::time::Duration = std::time::Duration::from_millis(10);
+
 /// Removes every registered temporary (files and directories): called when
 /// SIGINT, SIGTERM or SIGHUP stops a command, so that it leaves no
-/// `.NAME.tmp` or `.NAME.partial-PID` behind.
+/// `.NAME.tmp` or `.NAME.partial-PID` behind; the process must exit next.
+///
+/// Other threads keep working meanwhile: one may be renaming a file into a
+/// staging directory as it is removed (the removal then fails, the
+/// directory not being empty), or creating a temporary it has just
+/// registered. So the registry stays locked from here on (no temporary is
+/// registered or released after this call), and the removal is repeated
+/// until a pass after the first finds nothing left (at most [`PASSES`]
+/// passes, [`PAUSE`] apart).
 pub fn remove_temporaries() {
-    let paths = match TEMPORARIES.lock() {
-        Ok(mut t) => std::mem::take(&mut *t),
-        Err(_) => return,
-    };
-    for p in paths {
-        if p.is_dir() {
-            let _ = std::fs::remove_dir_all(&p);
-        } else {
-            let _ = std::fs::remove_file(&p);
+    let Ok(mut registry) = TEMPORARIES.lock() else { return };
+    let paths = std::mem::take(&mut *registry);
+    for pass in 0..PASSES {
+        let mut found = false;
+        for p in &paths {
+            if p.is_dir() {
+                found = true;
+                let _ = std::fs::remove_dir_all(p);
+            } else if p.exists() {
+                found = true;
+                let _ = std::fs::remove_file(p);
+            }
         }
+        if !found && pass > 0 {
+            break;
+        }
+        std::thread::sleep(PAUSE);
     }
+    // held until the process exits
+    std::mem::forget(registry);
 }
