@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Build time of generated models: for each model file, a scratch crate whose
-# only item is `eom::model!(file = ..., OPTIONS)` is built in release, then
+# Build time of generated models: for each model file, a scratch library
+# whose only item is `eom::model!(file = ..., OPTIONS)` is built in release
+# (a library, as models/launcher/ is: its public functions are all compiled
+# to machine code, where a binary's unused ones would not be), then
 # the model file is touched (what an edit does) and the crate rebuilt; the
 # rebuild's wall time and the peak memory of the build (GNU time's maximum
 # resident set, the largest process: rustc) are printed. rustc runs with
@@ -57,17 +59,16 @@ eom = { path = "$root" }
 [profile.release.build-override]
 opt-level = 3
 TOML
-    cat > "$crate/src/main.rs" <<RS
+    rm -f "$crate/src/main.rs"
+    cat > "$crate/src/lib.rs" <<RS
 eom::model!(file = "model.eom"$opt);
 
-fn main() {
-    println!("{} {}", NQ_NV.0, NQ_NV.1);
-}
-const NQ_NV: (usize, usize) = (NQ, NV);
+/// The model's sizes (a use of the generated type).
+pub const NQ_NV: (usize, usize) = (NQ, NV);
 RS
     # the model's type name, for NQ/NV
     model_name=$(grep -m1 -oE '^model [A-Za-z0-9_]+' "$crate/model.eom" | cut -d' ' -f2)
-    sed -i "s/(NQ, NV)/($model_name::NQ, $model_name::NV)/" "$crate/src/main.rs"
+    sed -i "s/(NQ, NV)/($model_name::NQ, $model_name::NV)/" "$crate/src/lib.rs"
     (cd "$crate" && CARGO_TARGET_DIR="$root/target" cargo build --release --quiet)
     touch "$crate/model.eom"
     start=$(date +%s.%N)
