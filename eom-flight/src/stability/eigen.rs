@@ -1,10 +1,13 @@
 //! The eigen-decomposition of a real square matrix: its eigenvalues, right
 //! eigenvectors and left eigenvectors, from the complex Schur form.
 //!
-//! `A = Q T Q*` with `Q` unitary and `T` upper triangular: nalgebra's Schur
-//! decomposition (Hessenberg reduction, then Francis double-shift QR), run
-//! in complex arithmetic so that every 2×2 block of a complex pair is
-//! triangularized too. The eigenvalues are `T`'s diagonal. The right
+//! `A = Q T Q*` with `Q` unitary and `T` upper triangular: nalgebra's real
+//! Schur decomposition (Hessenberg reduction, then Francis double-shift QR;
+//! `T` quasi-triangular, a 2×2 diagonal block for each complex pair), then
+//! each 2×2 block triangularized by a complex rotation whose first column
+//! is the block's eigenvector (the real-to-complex Schur conversion, as
+//! MATLAB's `rsf2csf`), four times less arithmetic than the QR iteration
+//! in complex numbers. The eigenvalues are `T`'s diagonal. The right
 //! eigenvector of `T` for `λ_k = T_kk` is `x` with `x_k = 1`, `x_j = 0` for
 //! `j > k` and, from `i = k − 1` down to 0 (back substitution, as LAPACK's
 //! `ztrevc`),
@@ -40,11 +43,10 @@ pub fn decompose(a: &DMatrix<f64>) -> Result<Decomposition, String> {
     if a.iter().any(|v| !v.is_finite()) {
         return Err("the linearization has non-finite entries".into());
     }
-    let ac = a.map(|v| Complex::new(v, 0.0));
-    let schur = Schur::try_new(ac, f64::EPSILON, SWEEPS_PER_EIGENVALUE * n.max(1)).ok_or_else(|| {
+    let schur = Schur::try_new(a.clone(), f64::EPSILON, SWEEPS_PER_EIGENVALUE * n.max(1)).ok_or_else(|| {
         format!("the eigen-decomposition did not converge in {} QR sweeps", SWEEPS_PER_EIGENVALUE * n)
     })?;
-    let (q, t) = schur.unpack();
+    let (q, t) = complex_schur(schur.unpack());
     let lambda: Vec<Complex<f64>> = (0..n).map(|k| t[(k, k)]).collect();
     let x = triangular_eigenvectors(&t);
     let mut u = q * x;
@@ -59,6 +61,60 @@ pub fn decompose(a: &DMatrix<f64>) -> Result<Decomposition, String> {
     }
     let w = u.clone().try_inverse().ok_or("the eigenvectors are not independent (a defective matrix)")?;
     Ok((lambda, u, w))
+}
+
+/// The complex Schur form `(Q, T)` from the real one `(Q_r, T_r)`
+/// (module documentation): for the 2×2 block `B = [a b; c d]` at rows and
+/// columns `m, m + 1` (`T_r[m+1, m] ≠ 0`), with `λ` its eigenvalue of
+/// non-negative imaginary part and `g = (g₁, g₂)` its unit eigenvector
+/// (`(b, λ − a)` or `(λ − d, c)`, the longer), the unitary
+/// `G = [g₁ −ḡ₂; g₂ ḡ₁]` makes `G* B G` upper triangular (its (2, 1) entry
+/// is `λ ⟨G e₂, g⟩ = 0`); `T ← G* T G` and `Q ← Q G` on those two rows and
+/// columns keep `Q T Q* = A`.
+fn complex_schur((q, t): (DMatrix<f64>, DMatrix<f64>)) -> (DMatrix<Complex<f64>>, DMatrix<Complex<f64>>) {
+    let n = t.nrows();
+    let mut q = q.map(|v| Complex::new(v, 0.0));
+    let mut t = t.map(|v| Complex::new(v, 0.0));
+    let mut m = 0;
+    while m + 1 < n {
+        if t[(m + 1, m)].re == 0.0 {
+            m += 1;
+            continue;
+        }
+        let (a, b, c, d) = (t[(m, m)].re, t[(m, m + 1)].re, t[(m + 1, m)].re, t[(m + 1, m + 1)].re);
+        let half = 0.5 * (a - d);
+        let disc = half * half + b * c;
+        let lambda = if disc < 0.0 {
+            Complex::new(0.5 * (a + d), (-disc).sqrt())
+        } else {
+            // real roots left in a block: the one farther from d
+            Complex::new(0.5 * (a + d) + disc.sqrt().copysign(half), 0.0)
+        };
+        let first = (Complex::new(b, 0.0), lambda - a);
+        let second = (lambda - d, Complex::new(c, 0.0));
+        let length = |v: &(Complex<f64>, Complex<f64>)| (v.0.norm_sqr() + v.1.norm_sqr()).sqrt();
+        let (x, y) = if length(&first) >= length(&second) { first } else { second };
+        let r = length(&(x, y));
+        let (g1, g2) = (x / r, y / r);
+        for j in m..n {
+            let (u, v) = (t[(m, j)], t[(m + 1, j)]);
+            t[(m, j)] = g1.conj() * u + g2.conj() * v;
+            t[(m + 1, j)] = -g2 * u + g1 * v;
+        }
+        for i in 0..=m + 1 {
+            let (u, v) = (t[(i, m)], t[(i, m + 1)]);
+            t[(i, m)] = u * g1 + v * g2;
+            t[(i, m + 1)] = -u * g2.conj() + v * g1.conj();
+        }
+        for i in 0..n {
+            let (u, v) = (q[(i, m)], q[(i, m + 1)]);
+            q[(i, m)] = u * g1 + v * g2;
+            q[(i, m + 1)] = -u * g2.conj() + v * g1.conj();
+        }
+        t[(m + 1, m)] = Complex::new(0.0, 0.0);
+        m += 2;
+    }
+    (q, t)
 }
 
 /// The right eigenvectors of the upper-triangular `t`, column `k` for the
@@ -128,13 +184,28 @@ mod tests {
         assert!(residual(&a, &d) < 1e-14, "{}", residual(&a, &d));
     }
 
-    /// Random matrices: every pair satisfies `A u = λ u`, `W U = I`, the
-    /// eigenvalues' sum is the trace, and complex eigenvalues come in
-    /// conjugate pairs (the matrix is real).
+    /// Random matrices: the complex Schur form is upper triangular with
+    /// `Q T Q* = A` and `Q* Q = I`, every pair satisfies `A u = λ u`,
+    /// `W U = I`, the eigenvalues' sum is the trace, and complex eigenvalues
+    /// come in conjugate pairs (the matrix is real).
     #[test]
     fn random_matrices_decompose_with_small_residuals() {
         for (n, seed) in [(5, 1), (12, 2), (30, 3), (41, 4)] {
             let a = scrambled(n, seed);
+            // Householder QR's backward error, O(n) ε ‖A‖ (Golub & Van Loan §7.5.6)
+            let bound = 10.0 * n as f64 * f64::EPSILON;
+            let schur = Schur::try_new(a.clone(), f64::EPSILON, 100 * n).unwrap_or_else(|| panic!("no Schur form"));
+            let (qr, tr) = schur.unpack();
+            let real = (&qr * &tr * qr.transpose() - &a).norm() / a.norm();
+            let (q, t) = complex_schur((qr, tr));
+            let lower = (0..n).flat_map(|j| (j + 1..n).map(move |i| (i, j))).map(|ij| t[ij].norm()).fold(0.0, f64::max);
+            assert_eq!(lower, 0.0, "n = {n}: T is not upper triangular");
+            let ac = a.map(|v| Complex::new(v, 0.0));
+            let back = (&q * &t * q.adjoint() - &ac).norm() / a.norm();
+            assert!(back < bound, "n = {n}: ‖Q T Q* − A‖/‖A‖ = {back} (the real form's {real})");
+            let unitary = (q.adjoint() * &q - DMatrix::<Complex<f64>>::identity(n, n)).norm();
+            // the same in the 2-norm; Frobenius, as here, up to √n more
+            assert!(unitary < bound * (n as f64).sqrt(), "n = {n}: ‖Q* Q − I‖ = {unitary}");
             let d = decompose(&a).unwrap_or_else(|e| panic!("{e}"));
             assert!(residual(&a, &d) < 1e-12, "n = {n}: residual {}", residual(&a, &d));
             let wu = &d.2 * &d.1;
