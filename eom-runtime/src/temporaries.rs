@@ -62,7 +62,8 @@ const PAUSE: std::time::Duration = std::time::Duration::from_millis(10);
 /// until a pass after the first finds nothing left (at most [`PASSES`]
 /// passes, [`PAUSE`] apart).
 pub fn remove_temporaries() {
-    let Ok(mut registry) = TEMPORARIES.lock() else { return };
+    // a thread that panicked while holding the registry left it as it was
+    let mut registry = TEMPORARIES.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let paths = std::mem::take(&mut *registry);
     for pass in 0..PASSES {
         let mut found = false;
