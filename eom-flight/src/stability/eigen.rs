@@ -43,9 +43,9 @@ pub fn decompose(a: &DMatrix<f64>) -> Result<Decomposition, String> {
     if a.iter().any(|v| !v.is_finite()) {
         return Err("the linearization has non-finite entries".into());
     }
-    let schur = Schur::try_new(a.clone(), f64::EPSILON, SWEEPS_PER_EIGENVALUE * n.max(1)).ok_or_else(|| {
-        format!("the eigen-decomposition did not converge in {} QR sweeps", SWEEPS_PER_EIGENVALUE * n)
-    })?;
+    let sweeps = SWEEPS_PER_EIGENVALUE * n.max(1);
+    let schur = Schur::try_new(a.clone(), f64::EPSILON, sweeps)
+        .ok_or_else(|| format!("the eigen-decomposition did not converge in {sweeps} QR sweeps"))?;
     let (q, t) = complex_schur(schur.unpack());
     let lambda: Vec<Complex<f64>> = (0..n).map(|k| t[(k, k)]).collect();
     let x = triangular_eigenvectors(&t);
@@ -101,20 +101,22 @@ fn complex_schur((q, t): (DMatrix<f64>, DMatrix<f64>)) -> (DMatrix<Complex<f64>>
             t[(m, j)] = g1.conj() * u + g2.conj() * v;
             t[(m + 1, j)] = -g2 * u + g1 * v;
         }
-        for i in 0..=m + 1 {
-            let (u, v) = (t[(i, m)], t[(i, m + 1)]);
-            t[(i, m)] = u * g1 + v * g2;
-            t[(i, m + 1)] = -u * g2.conj() + v * g1.conj();
-        }
-        for i in 0..n {
-            let (u, v) = (q[(i, m)], q[(i, m + 1)]);
-            q[(i, m)] = u * g1 + v * g2;
-            q[(i, m + 1)] = -u * g2.conj() + v * g1.conj();
-        }
+        rotate_columns(&mut t, m + 2, m, g1, g2);
+        rotate_columns(&mut q, n, m, g1, g2);
         t[(m + 1, m)] = Complex::new(0.0, 0.0);
         m += 2;
     }
     (q, t)
+}
+
+/// Columns `m, m + 1` of the first `rows` rows of `x` times
+/// `G = [g₁ −ḡ₂; g₂ ḡ₁]` (see [`complex_schur`]).
+fn rotate_columns(x: &mut DMatrix<Complex<f64>>, rows: usize, m: usize, g1: Complex<f64>, g2: Complex<f64>) {
+    for i in 0..rows {
+        let (u, v) = (x[(i, m)], x[(i, m + 1)]);
+        x[(i, m)] = u * g1 + v * g2;
+        x[(i, m + 1)] = -u * g2.conj() + v * g1.conj();
+    }
 }
 
 /// The right eigenvectors of the upper-triangular `t`, column `k` for the
