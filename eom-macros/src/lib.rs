@@ -20,7 +20,9 @@ use quote::quote;
 ///
 /// `linearize` asks for the inherent `jacobian_terms` and `linearize`
 /// (symbolic Jacobians of the right side); without it they are not
-/// generated, which for a big model halves the code to compile.
+/// generated. Jacobians of more than `eom_symbolic::codegen::TAPE_OPS`
+/// operations (the launcher's) are not compiled: the generated function
+/// evaluates their tape, which the macro writes as a string constant.
 #[proc_macro]
 pub fn model(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     expand(input.into()).into()

@@ -12,13 +12,15 @@
 //! allocation; `solve_mass` is the LDLᵀ of [`crate::factor`].
 //!
 //! With [`Options::linearize`] it also has the inherent `jacobian_terms`
-//! and `linearize` (symbolic Jacobians). Generated code refers to the
+//! and `linearize` (symbolic Jacobians): code for small models, and above
+//! [`TAPE_OPS`] operations an evaluation of their tape, which the generated
+//! function carries as text. Generated code refers to the
 //! runtime only through `::eom::__private`.
 
 use crate::ast;
 use crate::equations::Equations;
 use crate::error::{Error, Errors, Loc};
-use crate::expr::{ExprId, SymKind};
+use crate::expr::{ExprId, SymId, SymKind};
 use crate::model::{Family, Table};
 use crate::num::Num;
 use crate::tape::{Op, Tape};
@@ -39,9 +41,9 @@ pub struct Failure {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Options {
     /// Emit `jacobian_terms` and `linearize` (the symbolic Jacobians of the
-    /// whole right side: for a big model the larger part of the generated
-    /// code and of its compile time). Asked for with `linearize` in the
-    /// macro call.
+    /// whole right side: for a big model several times the operations of
+    /// its evaluation, and so carried as a tape above [`TAPE_OPS`]). Asked
+    /// for with `linearize` in the macro call.
     pub linearize: bool,
 }
 
@@ -213,7 +215,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
         v.extend(&eq.margins);
         v
     });
-    let (body, outs) = emit_tape(eq, &tape, None);
+    let (body, outs) = emit_tape(eq, &tape);
     let inline = if tape.op_count() <= INLINE_OPS { quote!(#[inline]) } else { quote!() };
     let mut m_sets = Vec::new();
     for i in 0..nv {
@@ -252,12 +254,12 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
     };
     let margin = margin_of((0..eq.margins.len()).map(|k| &outs[nv * nv + nv + nq + k]).collect());
     let mtape = crate::tape::compile(&m.pool, &eq.margins);
-    let (mbody, mouts) = emit_tape(eq, &mtape, None);
+    let (mbody, mouts) = emit_tape(eq, &mtape);
     let margin_only = margin_of(mouts.iter().collect());
     let groups = eq.norm_groups.iter().map(|g| quote!(&[#(#g),*]));
 
     let etape = crate::tape::compile(&m.pool, &[eq.kinetic, eq.potential, eq.dissipation]);
-    let (ebody, eouts) = emit_tape(eq, &etape, None);
+    let (ebody, eouts) = emit_tape(eq, &etape);
     let (ek, ep, ed) = (&eouts[0], &eouts[1], &eouts[2]);
 
     let coord_names = m.coords.elements.iter().map(|c| c.name.as_str());
@@ -379,37 +381,17 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
         r: &#rn,
         u: &#un
     };
-    // jacobian_terms' parameters, which its pieces take too (CHUNK_OPS)
     let terms_args = quote!(#args, a: &#pr::nalgebra::SVector<f64, #nv>);
-    let tape = crate::tape::compile(&eq.model.pool, &jac.outputs());
-    let (body, outs) = emit_tape(&eq, &tape, Some((&terms_args, &quote!(t, q, w, p, r, u, a))));
-    let zero = |e: ExprId| eq.model.pool.is_zero(e);
     let outputs = jac.outputs();
-    let mut sets = Vec::new();
-    let mut set = |idx: usize, target: TokenStream| {
-        if !zero(outputs[idx]) {
-            let v = &outs[idx];
-            sets.push(quote!(#target = #v;));
-        }
+    let tape = crate::tape::compile(&eq.model.pool, &outputs);
+    let terms_body = if tape.op_count() > TAPE_OPS {
+        jacobian_terms_from_tape(&eq, tape, (nq, nv, n, nu))
+    } else {
+        jacobian_terms_compiled(&eq, &tape, &outputs, (nq, nv, n, nu))
     };
-    for i in 0..nq {
-        for k in 0..n {
-            set(i * n + k, quote!(j.rates_x[(#i, #k)]));
-        }
-        for c in 0..nu {
-            set(nq * n + i * nu + c, quote!(j.rates_u[(#i, #c)]));
-        }
-    }
+    let zero = |e: ExprId| eq.model.pool.is_zero(e);
     let base_x = nq * n + nq * nu;
     let base_u = base_x + nv * n;
-    for i in 0..nv {
-        for k in 0..n {
-            set(base_x + i * n + k, quote!(j.accel_x[(#i, #k)]));
-        }
-        for c in 0..nu {
-            set(base_u + i * nu + c, quote!(j.accel_u[(#i, #c)]));
-        }
-    }
     // The acceleration columns that are not zero by structure: one solve each.
     let nonzero = |base: usize, width: usize, k: usize| (0..nv).any(|i| !zero(outputs[base + i * width + k]));
     let cols_x: Vec<usize> = (0..n).filter(|&k| nonzero(base_x, n, k)).collect();
@@ -428,14 +410,13 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
         /// partials.
         #[allow(unused_variables, unused_mut, clippy::all)]
         pub fn jacobian_terms(#terms_args) -> #terms {
-            #body
             let mut j = #terms_new {
                 rates_x: #pr::nalgebra::SMatrix::zeros(),
                 rates_u: #pr::nalgebra::SMatrix::zeros(),
                 accel_x: #pr::nalgebra::SMatrix::zeros(),
                 accel_u: #pr::nalgebra::SMatrix::zeros(),
             };
-            #(#sets)*
+            #terms_body
             j
         }
         /// The Jacobians `A = ∂F/∂x` (`(nq+nv)²`) and `B = ∂F/∂u` of
@@ -460,6 +441,111 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
                 jb.fixed_view_mut::<#nv, 1>(#nq, c).copy_from(&s);
             }
             Ok((ja, jb))
+        }
+    }
+}
+
+/// Operations above which a model's Jacobians are evaluated from their
+/// tape instead of compiled (`jacobian_terms_from_tape`).
+///
+/// rustc's time grows with the code it compiles, and the Jacobians are most
+/// of a big model's code: the launcher 2×3×2's are 11 270 operations
+/// against 4 478 for its `dynamics`, and were 25 s of the 34 s its crate
+/// took to compile in release (`-Z time-passes`, docs/speed.md "Build
+/// times"). They are called once per point of a frozen-time analysis, not
+/// once per step, where an interpreted tape costs little; small models keep
+/// compiled Jacobians.
+pub const TAPE_OPS: usize = 8000;
+
+/// The body of a compiled `jacobian_terms`: its tape as straight-line code,
+/// each structurally non-zero entry stored into `j`.
+fn jacobian_terms_compiled(
+    eq: &Equations,
+    tape: &Tape,
+    outputs: &[ExprId],
+    (nq, nv, n, nu): (usize, usize, usize, usize),
+) -> TokenStream {
+    let (mut body, outs) = emit_tape(eq, tape);
+    let mut set = |idx: usize, target: TokenStream| {
+        if !eq.model.pool.is_zero(outputs[idx]) {
+            let v = &outs[idx];
+            body.extend(quote!(#target = #v;));
+        }
+    };
+    for i in 0..nq {
+        for k in 0..n {
+            set(i * n + k, quote!(j.rates_x[(#i, #k)]));
+        }
+        for c in 0..nu {
+            set(nq * n + i * nu + c, quote!(j.rates_u[(#i, #c)]));
+        }
+    }
+    let base_x = nq * n + nq * nu;
+    let base_u = base_x + nv * n;
+    for i in 0..nv {
+        for k in 0..n {
+            set(base_x + i * n + k, quote!(j.accel_x[(#i, #k)]));
+        }
+        for c in 0..nu {
+            set(base_u + i * nu + c, quote!(j.accel_u[(#i, #c)]));
+        }
+    }
+    body
+}
+
+/// The body of a `jacobian_terms` that evaluates its tape (for Jacobians
+/// of more than [`TAPE_OPS`] operations): the tape, its symbols renumbered
+/// in the order they are first read, is a string constant in
+/// [`Tape::to_text`]'s form, read once per process; the body loads those
+/// symbols' values from the arguments, evaluates the tape
+/// ([`Tape::eval`], the interpreter's arithmetic) and copies its outputs,
+/// row by row, into `j`.
+fn jacobian_terms_from_tape(
+    eq: &Equations,
+    mut tape: Tape,
+    (nq, nv, n, nu): (usize, usize, usize, usize),
+) -> TokenStream {
+    let pr = quote!(::eom::__private);
+    let mut loads = Vec::new();
+    let mut index = std::collections::HashMap::new();
+    for op in &mut tape.ops {
+        if let Op::Sym(s) = op {
+            let k = *index.entry(*s).or_insert_with(|| {
+                let k = loads.len();
+                loads.push(symbol_load(&eq.model, *s));
+                k
+            });
+            *s = SymId(k as u32);
+        }
+    }
+    let ns = loads.len();
+    let stores = loads.iter().enumerate().map(|(k, l)| quote!(x[#k] = #l;));
+    let text = tape.to_text();
+    let base_x = nq * n + nq * nu;
+    let base_u = base_x + nv * n;
+    quote! {
+        static TAPE: ::std::sync::OnceLock<#pr::Tape> = ::std::sync::OnceLock::new();
+        let tape = TAPE.get_or_init(|| {
+            #pr::Tape::from_text(#text, #ns).expect("the tape the macro wrote reads back")
+        });
+        let mut x = [0.0f64; #ns];
+        #(#stores)*
+        let o = tape.eval(&x, &mut ::std::vec::Vec::new());
+        for i in 0..#nq {
+            for k in 0..#n {
+                j.rates_x[(i, k)] = o[i * #n + k];
+            }
+            for c in 0..#nu {
+                j.rates_u[(i, c)] = o[#nq * #n + i * #nu + c];
+            }
+        }
+        for i in 0..#nv {
+            for k in 0..#n {
+                j.accel_x[(i, k)] = o[#base_x + i * #n + k];
+            }
+            for c in 0..#nu {
+                j.accel_u[(i, c)] = o[#base_u + i * #nu + c];
+            }
         }
     }
 }
@@ -514,38 +600,34 @@ impl Temps {
     }
 }
 
-/// Operations of one piece of the Jacobians' function (see [`emit_tape`]).
-/// A body of more than twice this many is emitted as a sequence of
-/// `#[inline(never)]` functions over its scratch array: rustc's memory
-/// grows faster than linearly with a function's size (the 4×6×2 launcher
-/// with its Jacobians, `benches/build_time.sh`, back to back: 188 s and
-/// 16.6 GB as whole functions, 90 s and 4.6 GB with the Jacobians in
-/// pieces; docs/speed.md "Build times"). The pieces share every temporary
-/// through memory, which made the 4×6×2 evaluation (15 787 operations)
-/// 75 % slower when it was cut too; so the evaluations (`dynamics`,
-/// `energy`, `kinematic_margin`) stay whole functions, and only
-/// `jacobian_terms`, which the frozen-time analysis calls once per point,
-/// not once per step, is cut.
-pub const CHUNK_OPS: usize = 4000;
+/// The expression that reads symbol `s` in a generated function (whose
+/// arguments are `t, q, w, p, r, u` and, for the Jacobians, `a`).
+fn symbol_load(m: &crate::model::Model, s: SymId) -> TokenStream {
+    match m.pool.symbol(s).kind {
+        SymKind::Time => quote!(t),
+        SymKind::Param(k) => element_access(&quote!(p), family_of(&m.params, k), k, None),
+        SymKind::ParamRate(k, order) => {
+            let fam = family_of(&m.params, k);
+            let extra = (fam.varying.unwrap_or(1) > 1).then_some(order as usize - 1);
+            element_access(&quote!(r), fam, k, extra)
+        }
+        SymKind::Input(k) => element_access(&quote!(u), family_of(&m.inputs, k), k, None),
+        SymKind::Coord(k) => quote!(q[#k]),
+        SymKind::Vel(k) => quote!(w[#k]),
+        SymKind::Acc(k) => quote!(a[#k]),
+        SymKind::Free(_) => quote!(0.0),
+    }
+}
 
 /// Emits one temporary per arithmetic operation of the tape (see
 /// [`Temps`]); returns the body and, per output, the expression (a
-/// temporary, a literal or a load). With `pieces`, the parameter list of
-/// the function the body is for and the names of its arguments, a body of
-/// more than 2 × [`CHUNK_OPS`] operations is cut into functions that take
-/// them and the scratch array, called in order.
-fn emit_tape(
-    eq: &Equations,
-    tape: &Tape,
-    pieces: Option<(&TokenStream, &TokenStream)>,
-) -> (TokenStream, Vec<TokenStream>) {
+/// temporary, a literal or a load).
+fn emit_tape(eq: &Equations, tape: &Tape) -> (TokenStream, Vec<TokenStream>) {
     let m = &eq.model;
     let mut val: Vec<TokenStream> = Vec::with_capacity(tape.ops.len());
     let count = tape.ops.iter().filter(|op| !matches!(op, Op::Const(_) | Op::Sym(_))).count();
     let mut temps = Temps::new(count, "tmp");
-    let pieces = pieces.filter(|_| temps.scratch.is_some() && count > 2 * CHUNK_OPS);
     let mut body = temps.declare();
-    let mut stmts: Vec<TokenStream> = Vec::new();
     for (i, op) in tape.ops.iter().enumerate() {
         let v = format_ident!("v{}", i);
         let expr = match op {
@@ -554,20 +636,7 @@ fn emit_tape(
                 continue;
             }
             Op::Sym(s) => {
-                let load = match m.pool.symbol(*s).kind {
-                    SymKind::Time => quote!(t),
-                    SymKind::Param(k) => element_access(&quote!(p), family_of(&m.params, k), k, None),
-                    SymKind::ParamRate(k, order) => {
-                        let fam = family_of(&m.params, k);
-                        let extra = (fam.varying.unwrap_or(1) > 1).then_some(order as usize - 1);
-                        element_access(&quote!(r), fam, k, extra)
-                    }
-                    SymKind::Input(k) => element_access(&quote!(u), family_of(&m.inputs, k), k, None),
-                    SymKind::Coord(k) => quote!(q[#k]),
-                    SymKind::Vel(k) => quote!(w[#k]),
-                    SymKind::Acc(k) => quote!(a[#k]),
-                    SymKind::Free(_) => quote!(0.0),
-                };
+                let load = symbol_load(m, *s);
                 val.push(load);
                 continue;
             }
@@ -661,22 +730,8 @@ fn emit_tape(
             }
         };
         let (stmt, value) = temps.bind(&v, expr);
-        stmts.push(stmt);
+        body.extend(stmt);
         val.push(value);
-    }
-    if let Some((params, names)) = pieces {
-        let scratch = &temps.scratch;
-        for (k, piece) in stmts.chunks(CHUNK_OPS).enumerate() {
-            let f = format_ident!("piece{}", k);
-            body.extend(quote! {
-                #[inline(never)]
-                #[allow(unused_variables, clippy::all)]
-                fn #f(#params, #scratch: &mut [f64; #count]) { #(#piece)* }
-                #f(#names, &mut #scratch);
-            });
-        }
-    } else {
-        body.extend(stmts);
     }
     let outs = tape.outputs.iter().map(|&i| val[i].clone()).collect();
     (body, outs)
@@ -791,48 +846,30 @@ pub fn unreadable(path: &str, why: &str) -> Error {
 mod tests {
     use super::*;
 
-    /// The generated functions of the model file `path` (below the
-    /// workspace's root), and the number of pieces each is cut into.
-    fn pieces(path: &str, linearize: bool) -> Vec<(String, usize)> {
+    /// The generated code of the model file `path` (below the workspace's
+    /// root) and the text of its `fn NAME`, up to the next function.
+    fn function(path: &str, linearize: bool, name: &str) -> String {
         let file = format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"));
         let src = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
         let eq = crate::equations::derive_text(&src).unwrap_or_else(|_| panic!("{file} derives"));
         let code = generate(&eq, Options { linearize }).to_string();
-        // the text between one `fn NAME (` of the impl and the next
-        let mut out = Vec::new();
-        for name in ["dynamics", "kinematic_margin", "energy", "jacobian_terms"] {
-            if let Some(at) = code.find(&format!("fn {name} (")) {
-                let rest = &code[at + 4..];
-                let end =
-                    ["fn dynamics (", "fn solve_mass (", "fn kinematic_margin (", "fn energy (", "fn linearize ("]
-                        .iter()
-                        .filter_map(|f| rest.find(f))
-                        .min()
-                        .unwrap_or(rest.len());
-                out.push((name.to_string(), rest[..end].matches("fn piece").count()));
-            }
-        }
-        out
-    }
-
-    fn count(of: &[(String, usize)], name: &str) -> usize {
-        of.iter().find(|(n, _)| n == name).map(|(_, c)| *c).unwrap_or_else(|| panic!("no fn {name}"))
+        let at = code.find(&format!("fn {name} (")).unwrap_or_else(|| panic!("{path}: no fn {name}"));
+        let rest = &code[at + 4..];
+        let end = rest.find("fn ").unwrap_or(rest.len());
+        rest[..end].to_string()
     }
 
     #[test]
-    fn large_jacobians_are_cut_into_pieces_and_evaluations_are_not() {
-        // the 2×3×2 launcher: its evaluations are whole functions, its
-        // Jacobians (many times more operations) are pieces
-        let paper = pieces("models/launcher.eom", true);
-        assert_eq!(count(&paper, "dynamics"), 0);
-        assert_eq!(count(&paper, "energy"), 0);
-        assert_eq!(count(&paper, "kinematic_margin"), 0);
-        assert!(count(&paper, "jacobian_terms") >= 2, "{paper:?}");
-        // the 3×4×3 launcher's evaluation (8 814 operations) stays whole too
-        let big = pieces("tests/models/launcher_3x4.eom", false);
-        assert_eq!(count(&big, "dynamics"), 0);
-        // a small model's Jacobians are not cut
-        let small = pieces("models/chain/chain16.eom", true);
-        assert!(small.iter().all(|(_, c)| *c == 0), "{small:?}");
+    fn large_jacobians_are_a_tape_and_small_ones_code() {
+        // the 2×3×2 launcher: its Jacobians (11 270 operations) are read
+        // from their tape, and its evaluation is code
+        let paper = function("models/launcher.eom", true, "jacobian_terms");
+        assert!(paper.contains("Tape :: from_text"), "{}", &paper[..400]);
+        assert!(!paper.contains("tmp ["));
+        let dynamics = function("models/launcher.eom", true, "dynamics");
+        assert!(dynamics.contains("tmp [") && !dynamics.contains("Tape"));
+        // a small model's Jacobians are compiled: the 16-link chain's
+        let small = function("models/chain/chain16.eom", true, "jacobian_terms");
+        assert!(!small.contains("Tape") && small.contains("j . accel_x"), "{}", &small[..400]);
     }
 }

@@ -24,7 +24,7 @@ pub mod lagrange;
 pub mod lex;
 pub mod linearize;
 pub mod model;
-pub mod num;
+pub use eom_tape::num;
 pub mod parse;
 pub mod print;
 pub mod series;

@@ -5,247 +5,48 @@
 //! and `eom simulate`) and the code generator (one `let` per operation), so
 //! the compiled and interpreted equations are the same arithmetic.
 
-use crate::expr::{ExprId, Func, Node, Pool, SymId};
-use crate::num::Num;
+use crate::expr::{ExprId, Node, Pool};
 use rustc_hash::FxHashMap;
 
-/// One operation; operands are earlier slots.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Op {
-    /// A constant.
-    Const(f64),
-    /// The value of a symbol.
-    Sym(SymId),
-    /// `c0 + Σ cᵢ xᵢ`.
-    Add(f64, Vec<(f64, usize)>),
-    /// `c Π xᵢ^kᵢ`.
-    Mul(f64, Vec<(usize, Num)>),
-    /// `x^y`.
-    Pow(usize, usize),
-    /// `f(x)`.
-    Fn(Func, usize),
-    /// `atan2(y, x)`.
-    Atan2(usize, usize),
-}
+pub use eom_tape::tape::{Op, TEXT_HEADER, Tape, pow_num};
 
-/// A straight-line program computing several expressions.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Tape {
-    /// Operations in evaluation order; operation `i` writes slot `i`.
-    pub ops: Vec<Op>,
-    /// The slot holding each requested expression.
-    pub outputs: Vec<usize>,
-}
-
-impl Tape {
-    /// Builds the tape of `roots`, each distinct node once, in dependency order.
-    pub fn build(pool: &Pool, roots: &[ExprId]) -> Tape {
-        let mut slot: FxHashMap<ExprId, usize> = FxHashMap::default();
-        let mut ops = Vec::new();
-        let mut outputs = Vec::with_capacity(roots.len());
-        for &r in roots {
-            // Iterative post-order traversal.
-            let mut stack: Vec<(ExprId, bool)> = vec![(r, false)];
-            while let Some((e, done)) = stack.pop() {
-                if slot.contains_key(&e) {
-                    continue;
-                }
-                if !done {
-                    stack.push((e, true));
-                    for c in pool.children(e) {
-                        if !slot.contains_key(&c) {
-                            stack.push((c, false));
-                        }
-                    }
-                    continue;
-                }
-                let s = |x: &ExprId| slot[x];
-                let op = match pool.node(e) {
-                    Node::Num(c) => Op::Const(c.to_f64()),
-                    Node::Sym(y) => Op::Sym(*y),
-                    Node::Add(c, ts) => Op::Add(c.to_f64(), ts.iter().map(|(k, t)| (k.to_f64(), s(t))).collect()),
-                    Node::Mul(c, fs) => Op::Mul(c.to_f64(), fs.iter().map(|(b, k)| (s(b), *k)).collect()),
-                    Node::Pow(a, b) => Op::Pow(s(a), s(b)),
-                    Node::Fn(f, a) => Op::Fn(*f, s(a)),
-                    Node::Atan2(a, b) => Op::Atan2(s(a), s(b)),
-                };
-                slot.insert(e, ops.len());
-                ops.push(op);
+/// Builds the tape of `roots`, each distinct node once, in dependency order.
+pub fn build(pool: &Pool, roots: &[ExprId]) -> Tape {
+    let mut slot: FxHashMap<ExprId, usize> = FxHashMap::default();
+    let mut ops = Vec::new();
+    let mut outputs = Vec::with_capacity(roots.len());
+    for &r in roots {
+        // Iterative post-order traversal.
+        let mut stack: Vec<(ExprId, bool)> = vec![(r, false)];
+        while let Some((e, done)) = stack.pop() {
+            if slot.contains_key(&e) {
+                continue;
             }
-            outputs.push(slot[&r]);
-        }
-        Tape { ops, outputs }
-    }
-
-    /// Number of arithmetic operations (constants and symbol loads excluded):
-    /// the node count after common-subexpression elimination.
-    pub fn op_count(&self) -> usize {
-        self.ops.iter().filter(|o| !matches!(o, Op::Const(_) | Op::Sym(_))).count()
-    }
-
-    /// Evaluates the tape with symbol values `syms` (indexed by symbol id),
-    /// using `work` as scratch, and returns the outputs in order.
-    pub fn eval(&self, syms: &[f64], work: &mut Vec<f64>) -> Vec<f64> {
-        work.clear();
-        work.reserve(self.ops.len());
-        for op in &self.ops {
-            let v = match op {
-                Op::Const(c) => *c,
-                Op::Sym(s) => syms[s.0 as usize],
-                Op::Add(c, ts) => ts.iter().fold(*c, |acc, (k, i)| acc + k * work[*i]),
-                Op::Mul(c, fs) => fs.iter().fold(*c, |acc, (i, k)| acc * pow_num(work[*i], *k)),
-                Op::Pow(a, b) => work[*a].powf(work[*b]),
-                Op::Fn(f, a) => f.apply(work[*a]),
-                Op::Atan2(a, b) => work[*a].atan2(work[*b]),
-            };
-            work.push(v);
-        }
-        self.outputs.iter().map(|&i| work[i]).collect()
-    }
-}
-
-/// Text form of a tape: what an FMU carries in `resources/` (see
-/// [`Tape::to_text`]).
-pub const TEXT_HEADER: &str = "eom-tape 1";
-
-impl Tape {
-    /// The tape as text, one operation a line after the header
-    /// [`TEXT_HEADER`], then `out` with the output slots. Each line is a
-    /// letter and its fields: `c VALUE` constant, `s ID` symbol, `a C0 (K SLOT)*`
-    /// sum, `m C (SLOT EXP)*` product (exponent `N` or `N/D` exact, else a
-    /// float), `p BASE EXP` power, `f NAME SLOT` function, `t Y X` atan2.
-    /// Floats are written so that they read back bit for bit.
-    pub fn to_text(&self) -> String {
-        use std::fmt::Write;
-        let mut s = String::with_capacity(self.ops.len() * 16);
-        s.push_str(TEXT_HEADER);
-        s.push('\n');
-        for op in &self.ops {
-            match op {
-                Op::Const(c) => writeln!(s, "c {c:?}"),
-                Op::Sym(y) => writeln!(s, "s {}", y.0),
-                Op::Add(c, ts) => write!(s, "a {c:?}")
-                    .and_then(|_| ts.iter().try_for_each(|(k, i)| write!(s, " {k:?} {i}")))
-                    .and_then(|_| writeln!(s)),
-                Op::Mul(c, fs) => write!(s, "m {c:?}")
-                    .and_then(|_| {
-                        fs.iter().try_for_each(|(i, k)| match k {
-                            Num::Rat(n, 1) => write!(s, " {i} {n}"),
-                            Num::Rat(n, d) => write!(s, " {i} {n}/{d}"),
-                            Num::Float(x) => write!(s, " {i} {x:?}"),
-                        })
-                    })
-                    .and_then(|_| writeln!(s)),
-                Op::Pow(a, b) => writeln!(s, "p {a} {b}"),
-                Op::Fn(f, a) => writeln!(s, "f {} {a}", f.name()),
-                Op::Atan2(a, b) => writeln!(s, "t {a} {b}"),
-            }
-            .expect("writing to a String");
-        }
-        s.push_str("out");
-        for o in &self.outputs {
-            s.push(' ');
-            s.push_str(&o.to_string());
-        }
-        s.push('\n');
-        s
-    }
-
-    /// Reads [`Tape::to_text`] back, checking that every operand is an
-    /// earlier slot and every symbol below `n_symbols`; an error names the
-    /// line (1-based) and what is wrong.
-    pub fn from_text(text: &str, n_symbols: usize) -> Result<Tape, String> {
-        let mut lines = text.lines().enumerate();
-        match lines.next() {
-            Some((_, h)) if h == TEXT_HEADER => {}
-            _ => return Err(format!("line 1: expected the header `{TEXT_HEADER}`")),
-        }
-        let mut ops = Vec::new();
-        for (n, line) in lines {
-            let at = |m: String| format!("line {}: {m}", n + 1);
-            let mut f = line.split_ascii_whitespace();
-            let tag = f.next().ok_or_else(|| at("empty line".into()))?;
-            let fields: Vec<&str> = f.collect();
-            let here = ops.len();
-            let slot = |t: &str| -> Result<usize, String> {
-                match t.parse::<usize>() {
-                    Ok(i) if i < here => Ok(i),
-                    Ok(i) => Err(at(format!("slot {i} is not an earlier operation"))),
-                    Err(_) => Err(at(format!("expected a slot number, found `{t}`"))),
-                }
-            };
-            let float = |t: &str| -> Result<f64, String> {
-                t.parse::<f64>().map_err(|_| at(format!("expected a number, found `{t}`")))
-            };
-            let arity = |k: usize| -> Result<(), String> {
-                if fields.len() == k {
-                    Ok(())
-                } else {
-                    Err(at(format!("`{tag}` takes {k} fields, found {}", fields.len())))
-                }
-            };
-            let op = match tag {
-                "out" => {
-                    let outputs = fields.iter().map(|t| slot(t)).collect::<Result<Vec<_>, _>>()?;
-                    return Ok(Tape { ops, outputs });
-                }
-                "c" => {
-                    arity(1)?;
-                    Op::Const(float(fields[0])?)
-                }
-                "s" => {
-                    arity(1)?;
-                    match fields[0].parse::<u32>() {
-                        Ok(y) if (y as usize) < n_symbols => Op::Sym(SymId(y)),
-                        _ => return Err(at(format!("`{}` is not a symbol below {n_symbols}", fields[0]))),
+            if !done {
+                stack.push((e, true));
+                for c in pool.children(e) {
+                    if !slot.contains_key(&c) {
+                        stack.push((c, false));
                     }
                 }
-                "a" | "m" if fields.is_empty() || fields.len().is_multiple_of(2) => {
-                    return Err(at(format!("`{tag}` takes a coefficient and pairs")));
-                }
-                "a" => Op::Add(
-                    float(fields[0])?,
-                    fields[1..].chunks(2).map(|p| Ok((float(p[0])?, slot(p[1])?))).collect::<Result<_, String>>()?,
-                ),
-                "m" => Op::Mul(
-                    float(fields[0])?,
-                    fields[1..]
-                        .chunks(2)
-                        .map(|p| {
-                            let k = match p[1].split_once('/') {
-                                Some((a, b)) => match (a.parse::<i128>(), b.parse::<i128>()) {
-                                    (Ok(a), Ok(b)) if b > 0 => Num::rat(a, b),
-                                    _ => return Err(at(format!("bad exponent `{}`", p[1]))),
-                                },
-                                None => match p[1].parse::<i128>() {
-                                    Ok(a) => Num::int(a),
-                                    Err(_) => Num::float(float(p[1])?),
-                                },
-                            };
-                            Ok((slot(p[0])?, k))
-                        })
-                        .collect::<Result<_, String>>()?,
-                ),
-                "p" => {
-                    arity(2)?;
-                    Op::Pow(slot(fields[0])?, slot(fields[1])?)
-                }
-                "f" => {
-                    arity(2)?;
-                    let func =
-                        Func::from_name(fields[0]).ok_or_else(|| at(format!("unknown function `{}`", fields[0])))?;
-                    Op::Fn(func, slot(fields[1])?)
-                }
-                "t" => {
-                    arity(2)?;
-                    Op::Atan2(slot(fields[0])?, slot(fields[1])?)
-                }
-                other => return Err(at(format!("unknown operation `{other}`"))),
+                continue;
+            }
+            let s = |x: &ExprId| slot[x];
+            let op = match pool.node(e) {
+                Node::Num(c) => Op::Const(c.to_f64()),
+                Node::Sym(y) => Op::Sym(*y),
+                Node::Add(c, ts) => Op::Add(c.to_f64(), ts.iter().map(|(k, t)| (k.to_f64(), s(t))).collect()),
+                Node::Mul(c, fs) => Op::Mul(c.to_f64(), fs.iter().map(|(b, k)| (s(b), *k)).collect()),
+                Node::Pow(a, b) => Op::Pow(s(a), s(b)),
+                Node::Fn(f, a) => Op::Fn(*f, s(a)),
+                Node::Atan2(a, b) => Op::Atan2(s(a), s(b)),
             };
+            slot.insert(e, ops.len());
             ops.push(op);
         }
-        Err("the tape ends without its `out` line".into())
+        outputs.push(slot[&r]);
     }
+    Tape { ops, outputs }
 }
 
 /// The tape that generated code and the interpreter run: the roots with
@@ -255,41 +56,19 @@ pub fn compile(pool: &Pool, roots: &[ExprId]) -> Tape {
     let mut p = pool.clone();
     let mut memo = crate::simplify::FactorMemo::default();
     let factored: Vec<ExprId> = roots.iter().map(|&r| crate::simplify::factor(&mut p, r, &mut memo)).collect();
-    Tape::build(&p, &factored)
-}
-
-/// `x^k` for a numeric exponent, the way generated code computes it:
-/// integer powers by `powi`, halves by `sqrt`, the rest by `powf`.
-pub fn pow_num(x: f64, k: Num) -> f64 {
-    if let Some(n) = k.as_int() {
-        return match n {
-            1 => x,
-            2 => x * x,
-            -1 => 1.0 / x,
-            _ => x.powi(n as i32),
-        };
-    }
-    if k == Num::rat(1, 2) {
-        return x.sqrt();
-    }
-    if k == Num::rat(-1, 2) {
-        return 1.0 / x.sqrt();
-    }
-    if let Num::Rat(n, 2) = k {
-        return x.sqrt().powi(n as i32);
-    }
-    x.powf(k.to_f64())
+    build(&p, &factored)
 }
 
 /// Evaluates one expression directly (for tests and one-off values).
 pub fn eval_expr(pool: &Pool, e: ExprId, syms: &[f64]) -> f64 {
-    Tape::build(pool, &[e]).eval(syms, &mut Vec::new())[0]
+    build(pool, &[e]).eval(syms, &mut Vec::new())[0]
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expr::SymKind;
+    use crate::expr::{Func, SymKind};
+    use crate::num::Num;
 
     #[test]
     fn shared_nodes_computed_once() {
@@ -300,7 +79,7 @@ mod tests {
         let c = p.func(Func::Cos, s);
         let a = p.mul2(c, x);
         let b = p.mul2(c, y);
-        let tape = Tape::build(&p, &[a, b]);
+        let tape = build(&p, &[a, b]);
         // add, cos, two products
         assert_eq!(tape.op_count(), 4);
         let out = tape.eval(&[0.3, 0.4], &mut Vec::new());
@@ -321,7 +100,7 @@ mod tests {
         let a = p.mul2(c, h);
         let t = p.atan2(a, y);
         let w = p.pow(y, x);
-        let tape = Tape::build(&p, &[a, t, w]);
+        let tape = build(&p, &[a, t, w]);
         let back = Tape::from_text(&tape.to_text(), 2).unwrap();
         assert_eq!(back, tape);
         assert_eq!(back.eval(&[0.7, 1.3], &mut Vec::new()), tape.eval(&[0.7, 1.3], &mut Vec::new()));
