@@ -139,7 +139,7 @@ pub fn integrate(
     if sys.project(&mut projected) {
         x0v = DVector::from_vec(projected);
     }
-    let ode = Ode::new(sys);
+    let ode = Ode::new(sys, matches!(opts.method, Method::Dopri5 { .. }));
     let mut sampler = Sampler::new(sys, &ode, t0, tf, opts.output_step, sink);
     let problem = IVP::ode(&ode, t0, tf, x0v);
     let result = match opts.method {
