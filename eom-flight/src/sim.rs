@@ -120,6 +120,28 @@ pub struct Diagnostics {
     pub eta: [[f64; MODEL_BENDING]; 2],
 }
 
+/// The bending modes' shapes at the pendulums' hinges, from one node of the
+/// schedule: for each tank and slosh mode (`hinges`: the schedule's index
+/// of each one's mass, length, hinge), each bending mode, `φ(X)` with its
+/// rates `φ′ Ẋ` and `φ″ Ẋ² + φ′ Ẍ`, at the hinge's station `X = x0 + X_cm`
+/// (from the aft end, m; `x0` is measured from the centre of mass). The
+/// schedule interpolates them as it does `x0`, so a flight evaluates no
+/// shape: they were 24 exponentials and sines a right-hand side, 8 % of an
+/// elastic flight's instructions (docs/speed.md "Elastic flights").
+fn hinge_shapes(modes: &[Mode], hinges: &[usize], node: &[Rated]) -> Vec<Rated> {
+    let cm = node[q::CM];
+    let mut out = Vec::with_capacity(hinges.len() * modes.len());
+    for &i in hinges {
+        let h = node[i + 2];
+        let (x, v, a) = (h.value + cm.value, h.rate + cm.rate, h.rate2 + cm.rate2);
+        for m in modes {
+            let (d1, d2) = (m.slope(x), m.curvature(x));
+            out.push(Rated { value: m.shape(x), rate: d1 * v, rate2: d2 * v * v + d1 * a });
+        }
+    }
+    out
+}
+
 /// The flight of one case, as a first-order system.
 pub struct Flight {
     case: Case,
@@ -127,7 +149,9 @@ pub struct Flight {
     earth: Earth,
     wind: Wind,
     steering: Steering,
-    modes: Vec<Mode>,
+    /// In elastic cases, the schedule's column of the first of the mode
+    /// shapes at the pendulums' hinges ([`hinge_shapes`]).
+    hinge_shapes: Option<usize>,
     /// Mode shapes and slopes at the thrust point and the shapes at the
     /// centre of pressure (fixed points of the structure): [`Frozen`]'s.
     fixed_point_shapes: [[f64; MODEL_BENDING]; 3],
@@ -141,7 +165,7 @@ impl Flight {
     /// A flight of `case` guided by `steering` (the scenario is checked).
     pub fn new(sc: &Scenario, case: &Case, steering: Steering) -> Result<Flight, String> {
         let vehicle = crate::vehicle::mass_model(sc).map_err(|e| e.to_string())?;
-        let schedule = Schedule::new(&vehicle, sc.flight.duration).map_err(|e| e.to_string())?;
+        let mut schedule = Schedule::new(&vehicle, sc.flight.duration).map_err(|e| e.to_string())?;
         let mut locked = [false; NV];
         let slosh = 6..6 + 2 * MODEL_TANKS * MODEL_MODES;
         let quasi_static: [bool; MODEL_BENDING] =
@@ -155,6 +179,11 @@ impl Flight {
         }
         let wind = if case.wind { sc.wind.clone() } else { Wind::default() };
         let modes: Vec<Mode> = (0..MODEL_BENDING).map(|i| Mode::free_free(i, sc.vehicle.length)).collect();
+        let hinges: Vec<usize> = (0..MODEL_TANKS)
+            .flat_map(|j| (0..MODEL_MODES).map(move |k| (j, k)))
+            .map(|(j, k)| schedule.slosh(j, k))
+            .collect();
+        let hinge_shapes = case.elasticity.then(|| schedule.append(|node| hinge_shapes(&modes, &hinges, node)));
         let (x_e, x_cp) = (sc.propulsion.position, sc.aerodynamics.center_of_pressure);
         let fixed_point_shapes = [
             std::array::from_fn(|b| modes[b].shape(x_e)),
@@ -167,7 +196,7 @@ impl Flight {
             earth: Earth::at(sc.site.latitude_deg.to_radians()),
             wind,
             steering,
-            modes,
+            hinge_shapes,
             fixed_point_shapes,
             sc: sc.clone(),
             locked,
@@ -252,8 +281,11 @@ impl Flight {
         // model parameters and rates
         let (p, r) = self.parameters(&s, d.axial_acceleration.max(1.0));
         let (qv, wv) = Self::model_state_with(x, &lp);
-        let dyn_ = Launcher::dynamics(t, &qv, &wv, &p, &r, &u);
-        let acc = self.solve(&dyn_.mass, &dyn_.forces)?;
+        let mut dyn_ = Launcher::dynamics(t, &qv, &wv, &p, &r, &u);
+        // locked in place: a copy of M in `solve` was a tenth of the
+        // evaluation's memory traffic
+        self.lock(&mut dyn_.mass, &mut dyn_.forces);
+        let acc = Launcher::solve_mass(&dyn_.mass, &dyn_.forces)?;
         dx[..NQ].copy_from_slice(dyn_.rates.as_slice());
         dx[NQ..NQ + NV].copy_from_slice(acc.as_slice());
         dx[DELTA_P..DELTA_P + 2].copy_from_slice(&lp.delta_rate);
@@ -309,8 +341,8 @@ impl Flight {
         let (altitude, g_ned) = self.earth.altitude_and_gravity(&Vector3::new(x[0], x[1], x[2]));
         let air = us76(altitude);
         let wind_ned = self.wind.at(altitude);
-        let x_cm = s[q::CM].value;
         let pr = &self.sc.propulsion;
+        let x_cm = s[q::CM].value;
         let mut f = Frozen {
             x_cm,
             mass: s[q::TOTAL].value,
@@ -420,8 +452,6 @@ impl Flight {
             Izz: s[q::IYY].rate,
             ..Default::default()
         };
-        let x_cm = s[q::CM].value;
-        let modes: &[Mode] = if self.case.elasticity { &self.modes } else { &[] };
         for j in 0..MODEL_TANKS {
             for k in 0..MODEL_MODES {
                 let i = self.schedule.slosh(j, k);
@@ -434,10 +464,12 @@ impl Flight {
                 r.x0[j][k] = [x0.rate, x0.rate2];
                 let omega = (axial / l.value).sqrt();
                 p.cs[j][k] = 2.0 * sc.vehicle.tanks[j].damping_ratio * ms.value * l.value * l.value * omega;
-                for (b, m) in modes.iter().enumerate() {
-                    let phi = m.shape(x0.value + x_cm);
-                    p.Phy[j][k][b] = phi;
-                    p.Phz[j][k][b] = phi;
+                if let Some(first) = self.hinge_shapes {
+                    for b in 0..MODEL_BENDING {
+                        let phi = s[first + (j * MODEL_MODES + k) * MODEL_BENDING + b].value;
+                        p.Phy[j][k][b] = phi;
+                        p.Phz[j][k][b] = phi;
+                    }
                 }
             }
         }
@@ -508,6 +540,14 @@ impl Flight {
     /// exactly (the constrained motion), with the model's generated factorization.
     pub fn solve(&self, m: &SMatrix<f64, NV, NV>, f: &SVector<f64, NV>) -> Result<SVector<f64, NV>, EvalError> {
         let (mut m, mut f) = (*m, *f);
+        self.lock(&mut m, &mut f);
+        Launcher::solve_mass(&m, &f)
+    }
+
+    /// Holds the locked velocities ([`Flight::locked`]) in `M a = f`, in
+    /// place: their rows and columns of `M` zeroed, a unit pivot, no force,
+    /// so their accelerations are zero.
+    pub fn lock(&self, m: &mut SMatrix<f64, NV, NV>, f: &mut SVector<f64, NV>) {
         for (i, &l) in self.locked.iter().enumerate() {
             if l {
                 m.row_mut(i).fill(0.0);
@@ -516,7 +556,6 @@ impl Flight {
                 f[i] = 0.0;
             }
         }
-        Launcher::solve_mass(&m, &f)
     }
 }
 

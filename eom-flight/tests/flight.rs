@@ -371,3 +371,67 @@ fn the_frozen_time_linearization_refuses_quasi_static_modes() {
     let e = eom_flight::stability::linearize::linearize(&qs, 10.0, &x).err().map(|e| e.to_string()).unwrap_or_default();
     assert!(e.contains("dynamic bending modes only"), "{e}");
 }
+
+#[test]
+fn tabulated_hinge_shapes_are_the_shapes_at_the_hinges() {
+    // The mode shapes at the pendulums' hinges come from the schedule,
+    // tabulated every 0.5 s with their rates and interpolated as the hinge
+    // stations X = x0 + X_cm themselves are. Against the vehicle's direct
+    // evaluation (`with_rates`): at the nodes φ(X) to rounding; halfway
+    // between them the cubic Hermite interpolant of the nodes' φ(X) and
+    // dφ/dt = φ′(X) Ẋ, written out here. (Its error against φ at the
+    // direct station is the schedule's own: 5e-7 at most until 115 s, as
+    // for φ at the interpolated station; up to 5e-4 in the last seconds,
+    // where the emptying tanks' first hinges accelerate to 1.3 m/s, against
+    // 8e-4 at the interpolated station.)
+    use eom_flight::scenario::{MODEL_BENDING, MODEL_MODES, MODEL_TANKS};
+    use eom_flight::vehicle::beam::Mode;
+    use eom_flight::vehicle::schedule::STEP;
+    let sc = scenario();
+    let case = sc.cases.iter().find(|c| c.elasticity).unwrap_or_else(|| panic!("no elastic case"));
+    let flight = Flight::new(&sc, case, guidance().clone()).unwrap_or_else(|e| panic!("{e}"));
+    let vehicle = vehicle_of(&sc).unwrap_or_else(|e| panic!("{e}"));
+    let modes: Vec<Mode> = (0..MODEL_BENDING).map(|b| Mode::free_free(b, sc.vehicle.length)).collect();
+    // φ and dφ/dt of every hinge and mode from the direct evaluation at t
+    let exact = |t: f64| -> Vec<(f64, f64)> {
+        let v = vehicle.with_rates(t).unwrap_or_else(|e| panic!("{e}"));
+        let mut out = Vec::new();
+        for j in 0..MODEL_TANKS {
+            for k in 0..MODEL_MODES {
+                let station = v.slosh[j][k].hinge + v.center_of_mass;
+                let (x, xd) = (station.re, station.v1);
+                out.extend(modes.iter().map(|m| (m.shape(x), m.slope(x) * xd)));
+            }
+        }
+        out
+    };
+    let tabulated = |t: f64| -> Vec<f64> {
+        let (p, _) = flight.parameters(&flight.schedule().at(t), 10.0);
+        let mut out = Vec::new();
+        for j in 0..MODEL_TANKS {
+            for k in 0..MODEL_MODES {
+                for b in 0..MODEL_BENDING {
+                    assert_eq!(p.Phy[j][k][b], p.Phz[j][k][b]);
+                    out.push(p.Phy[j][k][b]);
+                }
+            }
+        }
+        out
+    };
+    let (mut at_nodes, mut halfway) = (0.0f64, 0.0f64);
+    for n in 0..240 {
+        let (t0, t1) = (n as f64 * STEP, (n + 1) as f64 * STEP);
+        let (e0, e1) = (exact(t0), exact(t1));
+        for (i, (phi, _)) in e0.iter().enumerate() {
+            at_nodes = at_nodes.max((tabulated(t0)[i] - phi).abs());
+        }
+        // y(½) = (y₀ + y₁)/2 + h (y₀′ − y₁′)/8
+        let mid = tabulated(t0 + STEP / 2.0);
+        for i in 0..e0.len() {
+            let hermite = (e0[i].0 + e1[i].0) / 2.0 + STEP * (e0[i].1 - e1[i].1) / 8.0;
+            halfway = halfway.max((mid[i] - hermite).abs());
+        }
+    }
+    assert!(at_nodes < 1e-13, "at the nodes: {at_nodes:e}");
+    assert!(halfway < 1e-12, "halfway: {halfway:e}");
+}

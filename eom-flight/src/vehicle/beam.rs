@@ -39,6 +39,12 @@ impl Mode {
         self.beta / self.length * (sh - sn - self.sigma * (ch + cs))
     }
 
+    /// `φ″(X)`, 1/m².
+    pub fn curvature(&self, x: f64) -> f64 {
+        let (sh, ch, sn, cs) = self.functions(x);
+        (self.beta / self.length).powi(2) * (ch - cs - self.sigma * (sh - sn))
+    }
+
     /// `sinh s, cosh s, sin s, cos s` at `s = βX/ℓ`, from one exponential
     /// and one `sin_cos` (the flight evaluates the shapes at every hinge
     /// in every evaluation). `0 ≤ s ≤ βℓ < 11` on the beam, where
@@ -89,6 +95,31 @@ mod tests {
             let x = 7.3;
             let fd = (m.shape(x + 1e-5) - m.shape(x - 1e-5)) / 2e-5;
             assert!((m.slope(x) - fd).abs() < 1e-7, "{} vs {fd}", m.slope(x));
+        }
+    }
+
+    #[test]
+    fn slope_and_curvature_are_the_derivatives_of_the_shape() {
+        // Central differences, h = 1e-4 m. Their error: truncation
+        // h²/6 |f‴| with |φ⁽ⁿ⁾| ≤ 2 (β/ℓ)ⁿ, and rounding 2 ε C / h, where
+        // C = cosh β (times β/ℓ for the slope) is the size of the terms
+        // that cancel in φ at the far end.
+        let h = 1e-4;
+        for i in 0..3 {
+            let m = Mode::free_free(i, 18.0);
+            let k = BETA_L[i] / 18.0;
+            let c = BETA_L[i].cosh();
+            let bound = |n: i32| h * h / 3.0 * k.powi(n + 2) + 2.0 * f64::EPSILON * c * k.powi(n - 1) / h;
+            for x in [0.0, 2.5, 7.1, 12.0, 18.0] {
+                let ds = (m.shape(x + h) - m.shape(x - h)) / (2.0 * h);
+                let dd = (m.slope(x + h) - m.slope(x - h)) / (2.0 * h);
+                assert!((m.slope(x) - ds).abs() < bound(1), "mode {i} slope at {x}: {} vs {ds}", m.slope(x));
+                assert!(
+                    (m.curvature(x) - dd).abs() < bound(2),
+                    "mode {i} curvature at {x}: {} vs {dd}",
+                    m.curvature(x)
+                );
+            }
         }
     }
 

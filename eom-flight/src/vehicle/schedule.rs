@@ -50,10 +50,13 @@ pub struct Schedule {
     end: f64,
 }
 
-fn hermite(t: f64, h: f64, y0: f64, d0: f64, y1: f64, d1: f64) -> f64 {
+/// The cubic Hermite weights at `t` into an interval of length `h`:
+/// `y(t) = w₀ y₀ + w₁ y₀′ + w₂ y₁ + w₃ y₁′`, with `s = t/h`,
+/// `w = (2s³ − 3s² + 1, (s³ − 2s² + s) h, −2s³ + 3s², (s³ − s²) h)`.
+fn hermite_weights(t: f64, h: f64) -> [f64; 4] {
     let s = t / h;
     let (s2, s3) = (s * s, s * s * s);
-    (2.0 * s3 - 3.0 * s2 + 1.0) * y0 + (s3 - 2.0 * s2 + s) * h * d0 + (-2.0 * s3 + 3.0 * s2) * y1 + (s3 - s2) * h * d1
+    [2.0 * s3 - 3.0 * s2 + 1.0, (s3 - 2.0 * s2 + s) * h, -2.0 * s3 + 3.0 * s2, (s3 - s2) * h]
 }
 
 impl Schedule {
@@ -78,6 +81,19 @@ impl Schedule {
         Ok(Schedule { tanks: vehicle.tanks().len(), modes: vehicle.modes(), nodes, end: duration })
     }
 
+    /// Appends to every node the quantities `f(node)` computes from it
+    /// (each with its first and second rate, interpolated as the
+    /// tabulated ones are); returns the index of the first. `f` returns
+    /// as many at every node.
+    pub fn append(&mut self, f: impl Fn(&[Rated]) -> Vec<Rated>) -> usize {
+        let first = self.nodes.first().map_or(0, Vec::len);
+        for node in &mut self.nodes {
+            let extra = f(node);
+            node.extend(extra);
+        }
+        first
+    }
+
     /// All quantities at time `t` (clamped to the tabulated span).
     pub fn at(&self, t: f64) -> Vec<Rated> {
         let t = t.clamp(0.0, self.end);
@@ -86,12 +102,14 @@ impl Schedule {
         let t0 = k as f64 * STEP;
         let h = (((k + 1) as f64 * STEP).min(self.end) - t0).max(1e-12);
         let dt = t - t0;
+        let [w0, w1, w2, w3] = hermite_weights(dt, h);
+        let s = dt / h;
         a.iter()
             .zip(b)
             .map(|(x, y)| Rated {
-                value: hermite(dt, h, x.value, x.rate, y.value, y.rate),
-                rate: hermite(dt, h, x.rate, x.rate2, y.rate, y.rate2),
-                rate2: x.rate2 + (y.rate2 - x.rate2) * dt / h,
+                value: w0 * x.value + w1 * x.rate + w2 * y.value + w3 * y.rate,
+                rate: w0 * x.rate + w1 * x.rate2 + w2 * y.rate + w3 * y.rate2,
+                rate2: x.rate2 + (y.rate2 - x.rate2) * s,
             })
             .collect()
     }
