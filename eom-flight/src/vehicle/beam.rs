@@ -105,10 +105,10 @@ mod tests {
         // C = cosh β (times β/ℓ for the slope) is the size of the terms
         // that cancel in φ at the far end.
         let h = 1e-4;
-        for i in 0..3 {
+        for (i, beta) in BETA_L.iter().enumerate() {
             let m = Mode::free_free(i, 18.0);
-            let k = BETA_L[i] / 18.0;
-            let c = BETA_L[i].cosh();
+            let k = beta / 18.0;
+            let c = beta.cosh();
             let bound = |n: i32| h * h / 3.0 * k.powi(n + 2) + 2.0 * f64::EPSILON * c * k.powi(n - 1) / h;
             for x in [0.0, 2.5, 7.1, 12.0, 18.0] {
                 let ds = (m.shape(x + h) - m.shape(x - h)) / (2.0 * h);
