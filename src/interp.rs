@@ -7,16 +7,16 @@ use eom_runtime::{Energy, EvalError, SINGULARITY_MARGIN, System, groups_drifted,
 use eom_symbolic::equations::{Equations, split_outputs};
 use eom_symbolic::error::Errors;
 use eom_symbolic::expr::SymId;
-use eom_symbolic::tape::Tape;
+use eom_symbolic::tape::Program;
 use nalgebra::{DMatrix, DVector};
 use serde_json::{Value, json};
 use std::cell::RefCell;
 
-/// Derived equations with their compiled tape.
+/// Derived equations with their tape, laid out for evaluation.
 pub struct Interpreter {
     /// The derivation.
     pub eq: Equations,
-    tape: Tape,
+    program: Program,
     work: RefCell<Vec<f64>>,
 }
 
@@ -43,14 +43,14 @@ impl Interpreter {
 
     /// Wraps derived equations.
     pub fn new(eq: Equations) -> Interpreter {
-        let tape = eq.tape();
-        Interpreter { eq, tape, work: RefCell::new(Vec::new()) }
+        let program = eq.tape().program();
+        Interpreter { eq, program, work: RefCell::new(Vec::new()) }
     }
 
     /// Evaluates at a point given by symbol values.
     pub fn evaluate(&self, values: &[f64]) -> Evaluation {
         let (nq, nv) = (self.eq.nq(), self.eq.nv());
-        let out = self.tape.eval(values, &mut self.work.borrow_mut());
+        let out = self.program.eval(values, &mut self.work.borrow_mut());
         let v = split_outputs(&out, nq, nv);
         Evaluation {
             mass: DMatrix::from_row_slice(nv, nv, v.mass),
@@ -114,8 +114,8 @@ impl Interpreter {
 pub struct Linearizer {
     eq: Equations,
     jac: eom_symbolic::linearize::Jacobians,
-    tape: Tape,
-    dynamics: Tape,
+    tape: Program,
+    dynamics: Program,
 }
 
 impl Linearizer {
@@ -123,10 +123,10 @@ impl Linearizer {
     pub fn new(eq: &Equations) -> Linearizer {
         let mut eq = eq.clone();
         let jac = eom_symbolic::linearize::jacobians(&mut eq);
-        let tape = eom_symbolic::tape::compile(&eq.model.pool, &jac.outputs());
+        let tape = eom_symbolic::tape::compile(&eq.model.pool, &jac.outputs()).program();
         let mut d = eq.mass.clone();
         d.extend(&eq.forces);
-        let dynamics = eom_symbolic::tape::compile(&eq.model.pool, &d);
+        let dynamics = eom_symbolic::tape::compile(&eq.model.pool, &d).program();
         Linearizer { eq, jac, tape, dynamics }
     }
 

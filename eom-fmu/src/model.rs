@@ -10,7 +10,7 @@
 use crate::description::{DESCRIPTION_FILE, Description, TAPE_FILE};
 use eom_runtime::{EvalError, SINGULARITY_MARGIN, System, normalize_groups, solve_spd};
 use eom_symbolic::equations::{Values, split_outputs};
-use eom_symbolic::tape::Tape;
+use eom_symbolic::tape::{Program, Tape};
 use nalgebra::{DMatrix, DVector};
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -21,7 +21,8 @@ use std::path::Path;
 pub struct TapeModel {
     /// Its description.
     pub desc: Description,
-    tape: Tape,
+    /// Its tape, laid out for evaluation.
+    program: Program,
     by_vr: HashMap<u32, usize>,
     work: RefCell<Vec<f64>>,
 }
@@ -51,7 +52,7 @@ impl TapeModel {
                 return Err(format!("{DESCRIPTION_FILE}: value reference {} is used twice", v.vr));
             }
         }
-        Ok(TapeModel { desc, tape, by_vr, work: RefCell::new(Vec::new()) })
+        Ok(TapeModel { desc, program: tape.program(), by_vr, work: RefCell::new(Vec::new()) })
     }
 
     /// Number of coordinates.
@@ -134,7 +135,7 @@ impl TapeModel {
 
     /// Evaluates the tape at `syms` and hands the split values to `f`.
     pub fn with_values<R>(&self, syms: &[f64], f: impl FnOnce(Values<'_>) -> R) -> R {
-        let out = self.tape.eval(syms, &mut self.work.borrow_mut());
+        let out = self.program.eval(syms, &mut self.work.borrow_mut());
         f(split_outputs(&out, self.nq(), self.nv()))
     }
 

@@ -498,7 +498,7 @@ fn jacobian_terms_compiled(
 /// in the order they are first read, is a string constant in
 /// [`Tape::to_text`]'s form, read once per process; the body loads those
 /// symbols' values from the arguments, evaluates the tape
-/// ([`Tape::eval`], the interpreter's arithmetic) and copies its outputs,
+/// ([`eom_tape::Program::eval`], the interpreter's arithmetic) and copies its outputs,
 /// row by row, into `j`.
 fn jacobian_terms_from_tape(
     eq: &Equations,
@@ -524,9 +524,9 @@ fn jacobian_terms_from_tape(
     let base_x = nq * n + nq * nu;
     let base_u = base_x + nv * n;
     quote! {
-        static TAPE: ::std::sync::OnceLock<#pr::Tape> = ::std::sync::OnceLock::new();
+        static TAPE: ::std::sync::OnceLock<#pr::Program> = ::std::sync::OnceLock::new();
         let tape = TAPE.get_or_init(|| {
-            #pr::Tape::from_text(#text, #ns).expect("the tape the macro wrote reads back")
+            #pr::Tape::from_text(#text, #ns).expect("the tape the macro wrote reads back").program()
         });
         let mut x = [0.0f64; #ns];
         #(#stores)*

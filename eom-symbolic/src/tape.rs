@@ -1,13 +1,14 @@
 //! Common-subexpression elimination: a DAG turned into a straight-line
 //! program ("tape") that computes each shared node once.
 //!
-//! The same tape serves the interpreter ([`Tape::eval`], used by `eom eval`
+//! The same tape serves the interpreter ([`Program::eval`], used by `eom eval`
 //! and `eom simulate`) and the code generator (one `let` per operation), so
 //! the compiled and interpreted equations are the same arithmetic.
 
 use crate::expr::{ExprId, Node, Pool};
 use rustc_hash::FxHashMap;
 
+pub use eom_tape::Program;
 pub use eom_tape::tape::{Op, TEXT_HEADER, Tape, pow_num};
 
 /// Builds the tape of `roots`, each distinct node once, in dependency order.

@@ -1,14 +1,16 @@
 //! Straight-line programs of eom's equations, apart from the symbolic
 //! engine that derives them: numbers ([`num`]), the elementary functions
-//! ([`func`]) and the tape ([`tape`]: its operations, evaluation and text
-//! form). The engine (`eom-symbolic`) builds tapes and re-exports these
+//! ([`func`]), the tape ([`tape`]: its operations and text form) and its
+//! layout for evaluation ([`program`]). The engine (`eom-symbolic`) builds tapes and re-exports these
 //! types; the runtime side (generated code through `eom-core`, the FMUs)
 //! evaluates tapes without linking the engine.
 
 pub mod func;
 pub mod num;
+pub mod program;
 pub mod tape;
 
 pub use func::Func;
 pub use num::Num;
+pub use program::Program;
 pub use tape::{Op, SymId, Tape};

@@ -47,26 +47,6 @@ impl Tape {
     pub fn op_count(&self) -> usize {
         self.ops.iter().filter(|o| !matches!(o, Op::Const(_) | Op::Sym(_))).count()
     }
-
-    /// Evaluates the tape with symbol values `syms` (indexed by symbol id),
-    /// using `work` as scratch, and returns the outputs in order.
-    pub fn eval(&self, syms: &[f64], work: &mut Vec<f64>) -> Vec<f64> {
-        work.clear();
-        work.reserve(self.ops.len());
-        for op in &self.ops {
-            let v = match op {
-                Op::Const(c) => *c,
-                Op::Sym(s) => syms[s.0 as usize],
-                Op::Add(c, ts) => ts.iter().fold(*c, |acc, (k, i)| acc + k * work[*i]),
-                Op::Mul(c, fs) => fs.iter().fold(*c, |acc, (i, k)| acc * pow_num(work[*i], *k)),
-                Op::Pow(a, b) => work[*a].powf(work[*b]),
-                Op::Fn(f, a) => f.apply(work[*a]),
-                Op::Atan2(a, b) => work[*a].atan2(work[*b]),
-            };
-            work.push(v);
-        }
-        self.outputs.iter().map(|&i| work[i]).collect()
-    }
 }
 
 /// Text form of a tape: what an FMU carries in `resources/` (see

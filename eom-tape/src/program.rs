@@ -1,0 +1,179 @@
+//! A tape laid out for evaluation: one flat instruction array, the sums'
+//! terms and the products' factors each in one array of their own, exponents
+//! classified once. [`Tape::program`] builds it; [`Program::eval`] is how
+//! every tape is evaluated (the interpreter, the FMUs, the Jacobians that
+//! generated code carries as a tape).
+//!
+//! A tape's `Op::Mul` holds its exponents as exact rationals (64 bytes a
+//! factor with its slot, each classified again at every evaluation); here
+//! a factor is 24 bytes and its power decided, which made the launcher's
+//! Jacobian tape (11 437 operations, 30 645 operands) twice as fast to
+//! evaluate: 180 → 90 µs (docs/speed.md "Build times").
+
+use crate::func::Func;
+use crate::num::Num;
+use crate::tape::{Op, Tape};
+
+/// How a factor's exponent is applied (the arithmetic of
+/// [`crate::tape::pow_num`], decided once).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Power {
+    /// `x`.
+    One,
+    /// `x·x`.
+    Square,
+    /// `1/x`.
+    Inverse,
+    /// `x.powi(n)`.
+    Int(i32),
+    /// `√x`.
+    Sqrt,
+    /// `1/√x`.
+    InverseSqrt,
+    /// `(√x)^n`, the exponent `n/2`.
+    HalfInt(i32),
+    /// `x.powf(k)`.
+    Real(f64),
+}
+
+impl Power {
+    fn of(k: Num) -> Power {
+        if let Some(n) = k.as_int() {
+            return match n {
+                1 => Power::One,
+                2 => Power::Square,
+                -1 => Power::Inverse,
+                _ => Power::Int(n as i32),
+            };
+        }
+        if k == Num::rat(1, 2) {
+            return Power::Sqrt;
+        }
+        if k == Num::rat(-1, 2) {
+            return Power::InverseSqrt;
+        }
+        if let Num::Rat(n, 2) = k {
+            return Power::HalfInt(n as i32);
+        }
+        Power::Real(k.to_f64())
+    }
+
+    fn apply(self, x: f64) -> f64 {
+        match self {
+            Power::One => x,
+            Power::Square => x * x,
+            Power::Inverse => 1.0 / x,
+            Power::Int(n) => x.powi(n),
+            Power::Sqrt => x.sqrt(),
+            Power::InverseSqrt => 1.0 / x.sqrt(),
+            Power::HalfInt(n) => x.sqrt().powi(n),
+            Power::Real(k) => x.powf(k),
+        }
+    }
+}
+
+/// One instruction; operands are earlier slots, a sum's terms and a
+/// product's factors the next ones of their arrays, up to `end`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Code {
+    Const(f64),
+    Sym(u32),
+    Add { c: f64, end: u32 },
+    Mul { c: f64, end: u32 },
+    Pow(u32, u32),
+    Fn(Func, u32),
+    Atan2(u32, u32),
+}
+
+/// A tape laid out for evaluation (see the module documentation).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Program {
+    code: Vec<Code>,
+    terms: Vec<(f64, u32)>,
+    factors: Vec<(u32, Power)>,
+    outputs: Vec<u32>,
+}
+
+impl Tape {
+    /// The tape laid out for [`Program::eval`].
+    pub fn program(&self) -> Program {
+        let mut p = Program { outputs: self.outputs.iter().map(|&i| i as u32).collect(), ..Program::default() };
+        for op in &self.ops {
+            let code = match op {
+                Op::Const(c) => Code::Const(*c),
+                Op::Sym(s) => Code::Sym(s.0),
+                Op::Add(c, ts) => {
+                    p.terms.extend(ts.iter().map(|&(k, i)| (k, i as u32)));
+                    Code::Add { c: *c, end: p.terms.len() as u32 }
+                }
+                Op::Mul(c, fs) => {
+                    p.factors.extend(fs.iter().map(|&(i, k)| (i as u32, Power::of(k))));
+                    Code::Mul { c: *c, end: p.factors.len() as u32 }
+                }
+                Op::Pow(a, b) => Code::Pow(*a as u32, *b as u32),
+                Op::Fn(f, a) => Code::Fn(*f, *a as u32),
+                Op::Atan2(a, b) => Code::Atan2(*a as u32, *b as u32),
+            };
+            p.code.push(code);
+        }
+        p
+    }
+
+    /// Evaluates the tape with symbol values `syms` (indexed by symbol id),
+    /// using `work` as scratch, and returns the outputs in order: a
+    /// one-off [`Tape::program`] and [`Program::eval`]; what evaluates a
+    /// tape often keeps the program.
+    pub fn eval(&self, syms: &[f64], work: &mut Vec<f64>) -> Vec<f64> {
+        self.program().eval(syms, work)
+    }
+}
+
+impl Program {
+    /// Evaluates with symbol values `syms` (indexed by symbol id), using
+    /// `work` as scratch; returns the outputs in order.
+    pub fn eval(&self, syms: &[f64], work: &mut Vec<f64>) -> Vec<f64> {
+        work.clear();
+        work.reserve(self.code.len());
+        let (mut t, mut f) = (0, 0);
+        for code in &self.code {
+            let v = match *code {
+                Code::Const(c) => c,
+                Code::Sym(s) => syms[s as usize],
+                Code::Add { c, end } => {
+                    let end = end as usize;
+                    let v = self.terms[t..end].iter().fold(c, |acc, &(k, i)| acc + k * work[i as usize]);
+                    t = end;
+                    v
+                }
+                Code::Mul { c, end } => {
+                    let end = end as usize;
+                    let v = self.factors[f..end].iter().fold(c, |acc, &(i, p)| acc * p.apply(work[i as usize]));
+                    f = end;
+                    v
+                }
+                Code::Pow(a, b) => work[a as usize].powf(work[b as usize]),
+                Code::Fn(func, a) => func.apply(work[a as usize]),
+                Code::Atan2(a, b) => work[a as usize].atan2(work[b as usize]),
+            };
+            work.push(v);
+        }
+        self.outputs.iter().map(|&i| work[i as usize]).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tape::pow_num;
+
+    #[test]
+    fn powers_are_pow_num_bit_for_bit() {
+        let ks = [Num::int(1), Num::int(2), Num::int(-1), Num::int(3), Num::int(-4), Num::rat(1, 2), Num::rat(-1, 2)];
+        let more = [Num::rat(3, 2), Num::rat(-5, 2), Num::rat(1, 3), Num::float(0.37)];
+        for k in ks.into_iter().chain(more) {
+            for x in [0.3, 1.7, 12.5] {
+                assert_eq!(Power::of(k).apply(x).to_bits(), pow_num(x, k).to_bits(), "{k:?} at {x}");
+            }
+        }
+    }
+}
