@@ -14,10 +14,10 @@ use crate::func::Func;
 use crate::num::Num;
 use crate::tape::{Op, Tape};
 
-/// How a factor's exponent is applied (the arithmetic of
-/// [`crate::tape::pow_num`], decided once).
+/// How a factor's exponent is applied, decided once from the exponent
+/// (also [`crate::tape::pow_num`]'s arithmetic).
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Power {
+pub(crate) enum Power {
     /// `x`.
     One,
     /// `x·x`.
@@ -37,7 +37,7 @@ enum Power {
 }
 
 impl Power {
-    fn of(k: Num) -> Power {
+    pub(crate) fn of(k: Num) -> Power {
         if let Some(n) = k.as_int() {
             return match n {
                 1 => Power::One,
@@ -58,7 +58,7 @@ impl Power {
         Power::Real(k.to_f64())
     }
 
-    fn apply(self, x: f64) -> f64 {
+    pub(crate) fn apply(self, x: f64) -> f64 {
         match self {
             Power::One => x,
             Power::Square => x * x,
@@ -164,16 +164,22 @@ impl Program {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tape::pow_num;
 
     #[test]
-    fn powers_are_pow_num_bit_for_bit() {
+    fn powers_are_those_of_powf() {
+        // against libm's `powf` of the exponent's value: `powi`, `sqrt` and
+        // the products differ from it by a few rounding errors at most
         let ks = [Num::int(1), Num::int(2), Num::int(-1), Num::int(3), Num::int(-4), Num::rat(1, 2), Num::rat(-1, 2)];
         let more = [Num::rat(3, 2), Num::rat(-5, 2), Num::rat(1, 3), Num::float(0.37)];
         for k in ks.into_iter().chain(more) {
-            for x in [0.3, 1.7, 12.5] {
-                assert_eq!(Power::of(k).apply(x).to_bits(), pow_num(x, k).to_bits(), "{k:?} at {x}");
+            for x in [0.3f64, 1.7, 12.5] {
+                let (got, want) = (Power::of(k).apply(x), x.powf(k.to_f64()));
+                assert!((got - want).abs() <= 8.0 * f64::EPSILON * want.abs(), "{k:?} at {x}: {got} vs {want}");
             }
         }
+        // the exact cases exactly
+        assert_eq!(Power::of(Num::int(1)), Power::One);
+        assert_eq!(Power::of(Num::int(2)).apply(1.7), 1.7 * 1.7);
+        assert_eq!(Power::of(Num::rat(1, 2)).apply(12.5), 12.5f64.sqrt());
     }
 }

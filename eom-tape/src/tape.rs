@@ -194,24 +194,9 @@ impl Tape {
 }
 
 /// `x^k` for a numeric exponent, the way generated code computes it:
-/// integer powers by `powi`, halves by `sqrt`, the rest by `powf`.
+/// integer powers by `powi` (`x`, `x·x` and `1/x` for 1, 2 and −1), halves
+/// by `sqrt`, the rest by `powf` (the classification of
+/// [`crate::program`]'s factors, here for one value).
 pub fn pow_num(x: f64, k: Num) -> f64 {
-    if let Some(n) = k.as_int() {
-        return match n {
-            1 => x,
-            2 => x * x,
-            -1 => 1.0 / x,
-            _ => x.powi(n as i32),
-        };
-    }
-    if k == Num::rat(1, 2) {
-        return x.sqrt();
-    }
-    if k == Num::rat(-1, 2) {
-        return 1.0 / x.sqrt();
-    }
-    if let Num::Rat(n, 2) = k {
-        return x.sqrt().powi(n as i32);
-    }
-    x.powf(k.to_f64())
+    crate::program::Power::of(k).apply(x)
 }
