@@ -384,14 +384,15 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     let terms_args = quote!(#args, a: &#pr::nalgebra::SVector<f64, #nv>);
     let outputs = jac.outputs();
     let tape = crate::tape::compile(&eq.model.pool, &outputs);
+    let blocks = jacobian_blocks((nq, nv, n, nu));
     let terms_body = if tape.op_count() > TAPE_OPS {
-        jacobian_terms_from_tape(&eq, tape, (nq, nv, n, nu))
+        jacobian_terms_from_tape(&eq, tape, &blocks)
     } else {
-        jacobian_terms_compiled(&eq, &tape, &outputs, (nq, nv, n, nu))
+        jacobian_terms_compiled(&eq, &tape, &outputs, &blocks)
     };
     let zero = |e: ExprId| eq.model.pool.is_zero(e);
-    let base_x = nq * n + nq * nu;
-    let base_u = base_x + nv * n;
+    // the accelerations' blocks
+    let (base_x, base_u) = (blocks[2].1, blocks[3].1);
     // The acceleration columns that are not zero by structure: one solve each.
     let nonzero = |base: usize, width: usize, k: usize| (0..nv).any(|i| !zero(outputs[base + i * width + k]));
     let cols_x: Vec<usize> = (0..n).filter(|&k| nonzero(base_x, n, k)).collect();
@@ -457,37 +458,38 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
 /// compiled Jacobians.
 pub const TAPE_OPS: usize = 8000;
 
+/// The four blocks of the Jacobians' outputs ([`crate::linearize`]'s
+/// `Jacobians::outputs`), each row-major: the `JacobianTerms` field, its
+/// first output, its rows and its columns, for `nq` coordinates, `nv`
+/// velocities, `n = nq + nv` states and `nu` inputs.
+fn jacobian_blocks((nq, nv, n, nu): (usize, usize, usize, usize)) -> [(Ident, usize, usize, usize); 4] {
+    let base_x = nq * n + nq * nu;
+    [
+        (format_ident!("rates_x"), 0, nq, n),
+        (format_ident!("rates_u"), nq * n, nq, nu),
+        (format_ident!("accel_x"), base_x, nv, n),
+        (format_ident!("accel_u"), base_x + nv * n, nv, nu),
+    ]
+}
+
 /// The body of a compiled `jacobian_terms`: its tape as straight-line code,
 /// each structurally non-zero entry stored into `j`.
 fn jacobian_terms_compiled(
     eq: &Equations,
     tape: &Tape,
     outputs: &[ExprId],
-    (nq, nv, n, nu): (usize, usize, usize, usize),
+    blocks: &[(Ident, usize, usize, usize); 4],
 ) -> TokenStream {
     let (mut body, outs) = emit_tape(eq, tape);
-    let mut set = |idx: usize, target: TokenStream| {
-        if !eq.model.pool.is_zero(outputs[idx]) {
-            let v = &outs[idx];
-            body.extend(quote!(#target = #v;));
-        }
-    };
-    for i in 0..nq {
-        for k in 0..n {
-            set(i * n + k, quote!(j.rates_x[(#i, #k)]));
-        }
-        for c in 0..nu {
-            set(nq * n + i * nu + c, quote!(j.rates_u[(#i, #c)]));
-        }
-    }
-    let base_x = nq * n + nq * nu;
-    let base_u = base_x + nv * n;
-    for i in 0..nv {
-        for k in 0..n {
-            set(base_x + i * n + k, quote!(j.accel_x[(#i, #k)]));
-        }
-        for c in 0..nu {
-            set(base_u + i * nu + c, quote!(j.accel_u[(#i, #c)]));
+    for (field, base, rows, cols) in blocks {
+        for i in 0..*rows {
+            for k in 0..*cols {
+                let idx = base + i * cols + k;
+                if !eq.model.pool.is_zero(outputs[idx]) {
+                    let v = &outs[idx];
+                    body.extend(quote!(j.#field[(#i, #k)] = #v;));
+                }
+            }
         }
     }
     body
@@ -498,13 +500,9 @@ fn jacobian_terms_compiled(
 /// in the order they are first read, is a string constant in
 /// [`Tape::to_text`]'s form, read once per process; the body loads those
 /// symbols' values from the arguments, evaluates the tape
-/// ([`eom_tape::Program::eval`], the interpreter's arithmetic) and copies its outputs,
-/// row by row, into `j`.
-fn jacobian_terms_from_tape(
-    eq: &Equations,
-    mut tape: Tape,
-    (nq, nv, n, nu): (usize, usize, usize, usize),
-) -> TokenStream {
+/// ([`eom_tape::Program::eval`], the interpreter's arithmetic) and copies
+/// its outputs, block by block, into `j`.
+fn jacobian_terms_from_tape(eq: &Equations, mut tape: Tape, blocks: &[(Ident, usize, usize, usize); 4]) -> TokenStream {
     let pr = quote!(::eom::__private);
     let mut loads = Vec::new();
     let mut index = std::collections::HashMap::new();
@@ -521,8 +519,15 @@ fn jacobian_terms_from_tape(
     let ns = loads.len();
     let stores = loads.iter().enumerate().map(|(k, l)| quote!(x[#k] = #l;));
     let text = tape.to_text();
-    let base_x = nq * n + nq * nu;
-    let base_u = base_x + nv * n;
+    let copies = blocks.iter().map(|(field, base, rows, cols)| {
+        quote! {
+            for i in 0..#rows {
+                for k in 0..#cols {
+                    j.#field[(i, k)] = o[#base + i * #cols + k];
+                }
+            }
+        }
+    });
     quote! {
         static TAPE: ::std::sync::OnceLock<#pr::Program> = ::std::sync::OnceLock::new();
         let tape = TAPE.get_or_init(|| {
@@ -531,22 +536,7 @@ fn jacobian_terms_from_tape(
         let mut x = [0.0f64; #ns];
         #(#stores)*
         let o = tape.eval(&x, &mut ::std::vec::Vec::new());
-        for i in 0..#nq {
-            for k in 0..#n {
-                j.rates_x[(i, k)] = o[i * #n + k];
-            }
-            for c in 0..#nu {
-                j.rates_u[(i, c)] = o[#nq * #n + i * #nu + c];
-            }
-        }
-        for i in 0..#nv {
-            for k in 0..#n {
-                j.accel_x[(i, k)] = o[#base_x + i * #n + k];
-            }
-            for c in 0..#nu {
-                j.accel_u[(i, c)] = o[#base_u + i * #nu + c];
-            }
-        }
+        #(#copies)*
     }
 }
 
