@@ -341,8 +341,8 @@ impl Flight {
         let (altitude, g_ned) = self.earth.altitude_and_gravity(&Vector3::new(x[0], x[1], x[2]));
         let air = us76(altitude);
         let wind_ned = self.wind.at(altitude);
-        let pr = &self.sc.propulsion;
         let x_cm = s[q::CM].value;
+        let pr = &self.sc.propulsion;
         let mut f = Frozen {
             x_cm,
             mass: s[q::TOTAL].value,

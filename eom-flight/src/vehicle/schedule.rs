@@ -50,11 +50,10 @@ pub struct Schedule {
     end: f64,
 }
 
-/// The cubic Hermite weights at `t` into an interval of length `h`:
-/// `y(t) = w₀ y₀ + w₁ y₀′ + w₂ y₁ + w₃ y₁′`, with `s = t/h`,
+/// The cubic Hermite weights at the fraction `s = t/h` of an interval of
+/// length `h`: `y(t) = w₀ y₀ + w₁ y₀′ + w₂ y₁ + w₃ y₁′`,
 /// `w = (2s³ − 3s² + 1, (s³ − 2s² + s) h, −2s³ + 3s², (s³ − s²) h)`.
-fn hermite_weights(t: f64, h: f64) -> [f64; 4] {
-    let s = t / h;
+fn hermite_weights(s: f64, h: f64) -> [f64; 4] {
     let (s2, s3) = (s * s, s * s * s);
     [2.0 * s3 - 3.0 * s2 + 1.0, (s3 - 2.0 * s2 + s) * h, -2.0 * s3 + 3.0 * s2, (s3 - s2) * h]
 }
@@ -102,8 +101,8 @@ impl Schedule {
         let t0 = k as f64 * STEP;
         let h = (((k + 1) as f64 * STEP).min(self.end) - t0).max(1e-12);
         let dt = t - t0;
-        let [w0, w1, w2, w3] = hermite_weights(dt, h);
         let s = dt / h;
+        let [w0, w1, w2, w3] = hermite_weights(s, h);
         a.iter()
             .zip(b)
             .map(|(x, y)| Rated {
