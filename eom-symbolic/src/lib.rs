@@ -30,4 +30,5 @@ pub mod print;
 pub mod series;
 pub mod simplify;
 pub mod subst;
+pub mod subsum;
 pub mod tape;

@@ -52,12 +52,13 @@ pub fn build(pool: &Pool, roots: &[ExprId]) -> Tape {
 
 /// The tape that generated code and the interpreter run: the roots with
 /// common factors pulled out of their sums ([`crate::simplify::factor`], on
-/// a copy of the pool), then common-subexpression eliminated.
+/// a copy of the pool), common-subexpression eliminated, then each sum
+/// written over the partial sums it contains ([`crate::subsum::share`]).
 pub fn compile(pool: &Pool, roots: &[ExprId]) -> Tape {
     let mut p = pool.clone();
     let mut memo = crate::simplify::FactorMemo::default();
     let factored: Vec<ExprId> = roots.iter().map(|&r| crate::simplify::factor(&mut p, r, &mut memo)).collect();
-    build(&p, &factored)
+    crate::subsum::share(build(&p, &factored))
 }
 
 /// Evaluates one expression directly (for tests and one-off values).

@@ -161,14 +161,23 @@ proptest! {
         let s = p.as_sym(vars[k]).unwrap_or_else(|| unreachable!());
         let d = partial_once(&mut p, r, s);
         let sym = eval_expr(&p, d, &x);
-        let h = 1e-5;
-        let (mut xp, mut xm) = (x, x);
-        xp[k] += h;
-        xm[k] -= h;
-        let fd = (value(&e, &xp) - value(&e, &xm)) / (2.0 * h);
-        prop_assume!(fd.is_finite() && sym.is_finite() && sym.abs() < 1e4);
-        // Central difference error ~ h² f'''/6 plus rounding ε f/h.
+        let fd = |h: f64| {
+            let (mut xp, mut xm) = (x, x);
+            xp[k] += h;
+            xm[k] -= h;
+            (value(&e, &xp) - value(&e, &xm)) / (2.0 * h)
+        };
+        // Central differences at h and h/2: their truncation errors are
+        // h² f‴/6 and a quarter of it, so their gap is 3/4 of the first's.
+        // Where the gap is not small the differences do not resolve the
+        // function (cos(19683/x²) near x = 1 turns faster than h), and the
+        // case says nothing; elsewhere the Richardson value (4 d(h/2) − d(h))/3
+        // is the derivative to O(h⁴) plus rounding ε f/h.
+        let (d1, d2) = (fd(1e-5), fd(5e-6));
+        prop_assume!(d1.is_finite() && d2.is_finite() && sym.is_finite() && sym.abs() < 1e4);
         let scale = 1.0 + value(&e, &x).abs();
+        prop_assume!((d1 - d2).abs() <= 1e-6 * (scale + sym.abs()));
+        let fd = (4.0 * d2 - d1) / 3.0;
         prop_assert!((sym - fd).abs() <= 1e-5 * (scale + sym.abs()), "{} vs {}", sym, fd);
     }
 }
