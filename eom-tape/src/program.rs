@@ -8,7 +8,9 @@
 //! factor with its slot, each classified again at every evaluation); here
 //! a factor is 24 bytes and its power decided, which made the launcher's
 //! Jacobian tape (11 437 operations, 30 645 operands) twice as fast to
-//! evaluate: 180 → 90 µs (docs/speed.md "Build times").
+//! evaluate: 180 → 90 µs (docs/speed.md "Build times"); products of two
+//! factors and sums of two unit terms as instructions of their own, 36 %
+//! less again (docs/speed.md "Shared partial sums").
 
 use crate::func::Func;
 use crate::num::Num;
@@ -78,8 +80,21 @@ impl Power {
 enum Code {
     Const(f64),
     Sym(u32),
-    Add { c: f64, end: u32 },
-    Mul { c: f64, end: u32 },
+    Add {
+        c: f64,
+        end: u32,
+    },
+    Mul {
+        c: f64,
+        end: u32,
+    },
+    /// `x + y`, `x − y`, `x y`: the shapes of most of a tape's operations
+    /// (of the launcher's Jacobians, 54 % are products of two factors and
+    /// 16 % sums of two terms of unit coefficients), without a loop or an
+    /// exponent to apply.
+    Add2(u32, u32),
+    Sub2(u32, u32),
+    Mul2(u32, u32),
     Pow(u32, u32),
     Fn(Func, u32),
     Atan2(u32, u32),
@@ -102,6 +117,22 @@ impl Tape {
             let code = match op {
                 Op::Const(c) => Code::Const(*c),
                 Op::Sym(s) => Code::Sym(s.0),
+                Op::Add(c, ts) if *c == 0.0 && ts.len() == 2 && ts.iter().all(|t| t.0.abs() == 1.0) => {
+                    let [(ka, a), (kb, b)] = [ts[0], ts[1]];
+                    let (a, b) = (a as u32, b as u32);
+                    match (ka > 0.0, kb > 0.0) {
+                        (true, true) => Code::Add2(a, b),
+                        (true, false) => Code::Sub2(a, b),
+                        (false, true) => Code::Sub2(b, a),
+                        (false, false) => {
+                            p.terms.extend([(ka, a), (kb, b)]);
+                            Code::Add { c: 0.0, end: p.terms.len() as u32 }
+                        }
+                    }
+                }
+                Op::Mul(c, fs) if *c == 1.0 && fs.len() == 2 && fs.iter().all(|f| f.1 == Num::int(1)) => {
+                    Code::Mul2(fs[0].0 as u32, fs[1].0 as u32)
+                }
                 Op::Add(c, ts) => {
                     p.terms.extend(ts.iter().map(|&(k, i)| (k, i as u32)));
                     Code::Add { c: *c, end: p.terms.len() as u32 }
@@ -151,6 +182,9 @@ impl Program {
                     f = end;
                     v
                 }
+                Code::Add2(a, b) => work[a as usize] + work[b as usize],
+                Code::Sub2(a, b) => work[a as usize] - work[b as usize],
+                Code::Mul2(a, b) => work[a as usize] * work[b as usize],
                 Code::Pow(a, b) => work[a as usize].powf(work[b as usize]),
                 Code::Fn(func, a) => func.apply(work[a as usize]),
                 Code::Atan2(a, b) => work[a as usize].atan2(work[b as usize]),
@@ -164,6 +198,37 @@ impl Program {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn two_operand_shapes_are_the_general_arithmetic() {
+        // x + y, x − y, −x + y, −x − y, x y, and the general forms beside
+        // them (a constant, a coefficient, an exponent), at values where
+        // every result is exact
+        use crate::tape::SymId;
+        let one = Num::int(1);
+        let ops = vec![
+            Op::Sym(SymId(0)),
+            Op::Sym(SymId(1)),
+            Op::Add(0.0, vec![(1.0, 0), (1.0, 1)]),
+            Op::Add(0.0, vec![(1.0, 0), (-1.0, 1)]),
+            Op::Add(0.0, vec![(-1.0, 0), (1.0, 1)]),
+            Op::Add(0.0, vec![(-1.0, 0), (-1.0, 1)]),
+            Op::Mul(1.0, vec![(0, one), (1, one)]),
+            Op::Add(0.5, vec![(1.0, 0), (1.0, 1)]),
+            Op::Add(0.0, vec![(3.0, 0), (1.0, 1)]),
+            Op::Mul(2.0, vec![(0, one), (1, one)]),
+            Op::Mul(1.0, vec![(0, Num::int(2)), (1, one)]),
+            Op::Mul(1.0, vec![(2, one), (3, one)]),
+        ];
+        let tape = Tape { outputs: (2..ops.len()).collect(), ops };
+        let p = tape.program();
+        let shapes = p.code.iter().filter(|c| matches!(c, Code::Add2(..) | Code::Sub2(..) | Code::Mul2(..))).count();
+        assert_eq!(shapes, 5, "{:?}", p.code);
+        let (x, y) = (1.5, -0.25);
+        let want =
+            [x + y, x - y, y - x, -x - y, x * y, 0.5 + x + y, 3.0 * x + y, 2.0 * x * y, x * x * y, (x + y) * (x - y)];
+        assert_eq!(p.eval(&[x, y], &mut Vec::new()), want);
+    }
 
     #[test]
     fn powers_are_those_of_powf() {
