@@ -143,27 +143,25 @@ impl Linearizer {
             vals[s.0 as usize] = a[j];
         }
         let out = self.tape.eval(&vals, &mut Vec::new());
+        let [rates_x, rates_u, accel_x, accel_u] = self.jac.blocks();
         let mut ja = DMatrix::zeros(n, n);
         let mut jb = DMatrix::zeros(n, nu);
         for i in 0..nq {
             for k in 0..n {
-                ja[(i, k)] = out[i * n + k];
+                ja[(i, k)] = out[rates_x.at(i, k)];
             }
             for j in 0..nu {
-                jb[(i, j)] = out[nq * n + i * nu + j];
+                jb[(i, j)] = out[rates_u.at(i, j)];
             }
         }
-        let (bx, bu) = (nq * n + nq * nu, nq * n + nq * nu + nv * n);
         for k in 0..n {
-            let g = DVector::from_fn(nv, |i, _| out[bx + i * n + k]);
-            let s = chol.solve(&g);
+            let s = chol.solve(&DVector::from_fn(nv, |i, _| out[accel_x.at(i, k)]));
             for i in 0..nv {
                 ja[(nq + i, k)] = s[i];
             }
         }
         for j in 0..nu {
-            let g = DVector::from_fn(nv, |i, _| out[bu + i * nu + j]);
-            let s = chol.solve(&g);
+            let s = chol.solve(&DVector::from_fn(nv, |i, _| out[accel_u.at(i, j)]));
             for i in 0..nv {
                 jb[(nq + i, j)] = s[i];
             }

@@ -384,7 +384,7 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     let terms_args = quote!(#args, a: &#pr::nalgebra::SVector<f64, #nv>);
     let outputs = jac.outputs();
     let tape = crate::tape::compile(&eq.model.pool, &outputs);
-    let blocks = jacobian_blocks((nq, nv, n, nu));
+    let blocks = jac.blocks().map(|b| (format_ident!("{}", b.field), b.first, b.rows, b.cols));
     let terms_body = if tape.op_count() > TAPE_OPS {
         jacobian_terms_from_tape(&eq, tape, &blocks)
     } else {
@@ -457,20 +457,6 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
 /// once per step, where an interpreted tape costs little; small models keep
 /// compiled Jacobians.
 pub const TAPE_OPS: usize = 8000;
-
-/// The four blocks of the Jacobians' outputs ([`crate::linearize`]'s
-/// `Jacobians::outputs`), each row-major: the `JacobianTerms` field, its
-/// first output, its rows and its columns, for `nq` coordinates, `nv`
-/// velocities, `n = nq + nv` states and `nu` inputs.
-fn jacobian_blocks((nq, nv, n, nu): (usize, usize, usize, usize)) -> [(Ident, usize, usize, usize); 4] {
-    let base_x = nq * n + nq * nu;
-    [
-        (format_ident!("rates_x"), 0, nq, n),
-        (format_ident!("rates_u"), nq * n, nq, nu),
-        (format_ident!("accel_x"), base_x, nv, n),
-        (format_ident!("accel_u"), base_x + nv * n, nv, nu),
-    ]
-}
 
 /// The body of a compiled `jacobian_terms`: its tape as straight-line code,
 /// each structurally non-zero entry stored into `j`.

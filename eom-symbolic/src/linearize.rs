@@ -39,6 +39,27 @@ pub struct Jacobians {
     pub accelerations: Vec<SymId>,
 }
 
+/// One of the four blocks of [`Jacobians::outputs`], row-major.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Block {
+    /// The block's name: its field of [`Jacobians`] (and of the generated
+    /// `JacobianTerms`).
+    pub field: &'static str,
+    /// Its first output.
+    pub first: usize,
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+}
+
+impl Block {
+    /// The output at row `i`, column `k`.
+    pub fn at(&self, i: usize, k: usize) -> usize {
+        self.first + i * self.cols + k
+    }
+}
+
 impl Jacobians {
     /// Every expression, in a fixed order: `rates_x`, `rates_u`, `accel_x`,
     /// `accel_u`.
@@ -48,6 +69,21 @@ impl Jacobians {
         v.extend(&self.accel_x);
         v.extend(&self.accel_u);
         v
+    }
+
+    /// Where each block lies in [`Jacobians::outputs`]: `rates_x` (`nq × n`),
+    /// `rates_u` (`nq × nu`), `accel_x` (`nv × n`), `accel_u` (`nv × nu`).
+    /// The generated `linearize` and the interpreter's read them so.
+    pub fn blocks(&self) -> [Block; 4] {
+        let (n, nu) = (self.n, self.nu);
+        let (nq, nv) = (self.rates_x.len() / n.max(1), self.accel_x.len() / n.max(1));
+        let base_x = nq * n + nq * nu;
+        [
+            Block { field: "rates_x", first: 0, rows: nq, cols: n },
+            Block { field: "rates_u", first: nq * n, rows: nq, cols: nu },
+            Block { field: "accel_x", first: base_x, rows: nv, cols: n },
+            Block { field: "accel_u", first: base_x + nv * n, rows: nv, cols: nu },
+        ]
     }
 }
 
@@ -106,4 +142,34 @@ pub fn jacobians(eq: &mut Equations) -> Jacobians {
     let accel_x = (0..nv).flat_map(|i| cols_x.iter().map(move |c| c[i])).collect();
     let accel_u = (0..nv).flat_map(|i| cols_u.iter().map(move |c| c[i])).collect();
     Jacobians { n, nu, rates_x, rates_u, accel_x, accel_u, accelerations }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_blocks_tile_the_outputs_in_order() {
+        // the cart-pole: q = (x, θ), w = their rates, one input (the force)
+        let src = include_str!("../../models/examples/cart_pole.eom");
+        let ast = crate::parse::parse_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+        let model = crate::model::elaborate(&ast).unwrap_or_else(|e| panic!("{e:?}"));
+        let mut eq = crate::equations::derive(model).unwrap_or_else(|e| panic!("{e:?}"));
+        let jac = jacobians(&mut eq);
+        let (nq, nv, n, nu) = (2, 2, 4, 1);
+        assert_eq!((jac.n, jac.nu), (n, nu));
+        let blocks = jac.blocks();
+        let sizes = [(nq, n), (nq, nu), (nv, n), (nv, nu)];
+        let fields = [&jac.rates_x, &jac.rates_u, &jac.accel_x, &jac.accel_u];
+        let mut next = 0;
+        for ((b, (rows, cols)), field) in blocks.iter().zip(sizes).zip(fields) {
+            assert_eq!((b.first, b.rows, b.cols), (next, rows, cols), "{b:?}");
+            assert_eq!(field.len(), rows * cols, "{b:?}");
+            // the last entry of the block is the field's last expression
+            assert_eq!(jac.outputs()[b.at(rows - 1, cols - 1)], field[rows * cols - 1], "{b:?}");
+            next += rows * cols;
+        }
+        assert_eq!(next, jac.outputs().len());
+        assert_eq!(blocks.map(|b| b.field), ["rates_x", "rates_u", "accel_x", "accel_u"]);
+    }
 }
