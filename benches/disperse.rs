@@ -1,5 +1,6 @@
-//! Dispersion throughput: flights per second of the built-in campaign (the
-//! `wind` case, 120 s, the built-in dispersions) on this machine's cores,
+//! Dispersion throughput: flights per second of the built-in campaign (its
+//! case `elastic_wind_quasi_static`, 120 s, the built-in dispersions) on
+//! this machine's cores,
 //! the way `eom disperse` flies them (rayon over the runs of a chunk); and
 //! one run alone (draws, scenario, schedule, flight, metrics). The issue's
 //! target: 10⁴ flights in under 3 minutes on 2 cores (≥ 55 flights/s).
