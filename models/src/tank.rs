@@ -153,32 +153,78 @@ pub const INERTIA_SERIES_TERMS: usize = 400;
 /// `I = m_F (h²/12 − R²/8) + (2 m_F/h) Σ_n X_n/(ξ_n² − 1)` with
 /// `X_n = −h² tanh(k h)/(4k) − h/(2k²) − (2h/k²) sech(k h) + 4 tanh(k h)/k³`.
 pub fn impulsive_pitch_inertia(radius: f64, depth: f64, density: f64) -> f64 {
-    impulsive_pitch_inertia_of(radius, depth, density, &j1_prime_zeros(INERTIA_SERIES_TERMS))
+    impulsive_pitch_inertia_of(&InertiaSeries::new(radius, density, INERTIA_SERIES_TERMS), depth)
+}
+
+/// The pitch-inertia series of one tank (its radius, liquid density and
+/// the roots `ξ_n` of `J1′`), with what each term's deep form needs
+/// computed once: [`impulsive_pitch_inertia_of`] and
+/// [`fixed_pitch_inertia_of`] are called at every node of a fill schedule,
+/// and these coefficients, which do not depend on the depth, were most of
+/// their work (five divisions a root, 400 roots).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InertiaSeries {
+    radius: f64,
+    density: f64,
+    terms: Vec<SeriesTerm>,
+}
+
+/// One root's term of the series: `ξ`, `k = ξ/R`, and the coefficients of
+/// `h²`, `h` and 1 in its deep form, for the impulsive inertia
+/// (`(−h²/(4k) − h/(2k²) + 4/k³)/(ξ² − 1)`, signs applied where summed) and
+/// for the fixed mass (`m_n (h/2 − 2/k)²`, `m_n = 2 ρ π R³/(ξ (ξ² − 1))`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct SeriesTerm {
+    xi: f64,
+    k: f64,
+    impulsive: [f64; 3],
+    fixed: [f64; 3],
+}
+
+impl InertiaSeries {
+    /// The series of a tank of `radius`, m, holding liquid of `density`,
+    /// kg/m³, to `terms` roots.
+    pub fn new(radius: f64, density: f64, terms: usize) -> InertiaSeries {
+        InertiaSeries::with_roots(radius, density, &j1_prime_zeros(terms))
+    }
+
+    /// The same over the roots `xis` given.
+    pub fn with_roots(radius: f64, density: f64, xis: &[f64]) -> InertiaSeries {
+        let terms = xis
+            .iter()
+            .map(|&xi| {
+                let k = xi / radius;
+                let c = 1.0 / (xi * xi - 1.0);
+                let m = 2.0 * density * std::f64::consts::PI * radius.powi(3) / (xi * (xi * xi - 1.0));
+                SeriesTerm {
+                    xi,
+                    k,
+                    impulsive: [c / (4.0 * k), c / (2.0 * k * k), c * 4.0 / (k * k * k)],
+                    fixed: [m / 4.0, 2.0 * m / k, 4.0 * m / (k * k)],
+                }
+            })
+            .collect();
+        InertiaSeries { radius, density, terms }
+    }
 }
 
 /// [`impulsive_pitch_inertia`] for a depth given as a dual number (so that
-/// its derivatives along a fill schedule come out exactly), with the roots
-/// `xis` of the series given.
-pub fn impulsive_pitch_inertia_of<D: DualNum<Primitive = f64> + Copy>(
-    radius: f64,
-    depth: D,
-    density: f64,
-    xis: &[f64],
-) -> D {
-    let (r, h) = (radius, depth);
-    let m = h * (density * std::f64::consts::PI * r * r);
+/// its derivatives along a fill schedule come out exactly), over the
+/// tank's `series`.
+pub fn impulsive_pitch_inertia_of<D: DualNum<Primitive = f64> + Copy>(series: &InertiaSeries, depth: D) -> D {
+    let (r, h) = (series.radius, depth);
+    let m = h * (series.density * std::f64::consts::PI * r * r);
     let mut sum = D::from(0.0);
     // Deep terms (k h > DEEP: tanh = 1, sech = 0 to the last bit) are
     // `(−h²/(4k) − h/(2k²) + 4/k³)/(ξ² − 1)`: summed as three f64 series
     // times powers of h (most of the 400 terms; exact derivatives).
     let mut deep = [0.0; 3];
-    for &xi in xis {
-        let k = xi / r;
+    for term in &series.terms {
+        let (xi, k) = (term.xi, term.k);
         if k * h.re() > DEEP {
-            let c = 1.0 / (xi * xi - 1.0);
-            deep[0] += c / (4.0 * k);
-            deep[1] += c / (2.0 * k * k);
-            deep[2] += c * 4.0 / (k * k * k);
+            for (d, c) in deep.iter_mut().zip(term.impulsive) {
+                *d += c;
+            }
             continue;
         }
         let kh = h * k;
@@ -198,38 +244,35 @@ const DEEP: f64 = 40.0;
 
 /// The fixed mass's pitch inertia about its own position, kg m², for a
 /// depth given as a dual number: `I_imp − m_0 H_0² + Σ_{n>N} m_n (H_n − L_n)²`
-/// over the series roots `xis` (the first `kept` of them modelled as
+/// over the tank's `series` (its first `kept` roots modelled as
 /// pendulums), with the fixed mass `m0` at `h0` (see the module
 /// documentation).
 pub fn fixed_pitch_inertia_of<D: DualNum<Primitive = f64> + Copy>(
-    radius: f64,
+    series: &InertiaSeries,
     depth: D,
-    density: f64,
-    xis: &[f64],
     kept: usize,
     m0: D,
     h0: D,
 ) -> D {
-    let liquid_mass = depth * (density * std::f64::consts::PI * radius * radius);
+    let radius = series.radius;
+    let liquid_mass = depth * (series.density * std::f64::consts::PI * radius * radius);
     let mut rigid_modes = D::from(0.0);
     // A deep mode ([`DEEP`]) has `m_n = 2 ρ π R³/(ξ (ξ² − 1))` (independent
     // of the depth), `L_n = 1/k` and `H_n − L_n = h/2 − 2/k`: its term
     // `m_n (h/2 − 2/k)²` is summed as three f64 series times powers of h.
     let mut deep = [0.0; 3];
-    for &xi in xis.iter().skip(kept) {
-        let k = xi / radius;
-        if k * depth.re() > DEEP {
-            let m = 2.0 * density * std::f64::consts::PI * radius.powi(3) / (xi * (xi * xi - 1.0));
-            deep[0] += m / 4.0;
-            deep[1] += 2.0 * m / k;
-            deep[2] += 4.0 * m / (k * k);
+    for term in series.terms.iter().skip(kept) {
+        if term.k * depth.re() > DEEP {
+            for (d, c) in deep.iter_mut().zip(term.fixed) {
+                *d += c;
+            }
             continue;
         }
-        let (m, l, hinge) = mode_of(radius, depth, liquid_mass, xi);
+        let (m, l, hinge) = mode_of(radius, depth, liquid_mass, term.xi);
         rigid_modes += m * (hinge - l) * (hinge - l);
     }
     rigid_modes += depth * depth * deep[0] - depth * deep[1] + deep[2];
-    impulsive_pitch_inertia_of(radius, depth, density, xis) - m0 * h0 * h0 + rigid_modes
+    impulsive_pitch_inertia_of(series, depth) - m0 * h0 * h0 + rigid_modes
 }
 
 /// `tanh x` for `x ≥ 0` as `(1 − e^(−2x))/(1 + e^(−2x))`: num-dual's
@@ -329,7 +372,8 @@ impl Tank {
             return Err(TankError::TooShallow { depth: h, modes });
         }
         let h0 = -out.iter().map(|m| m.mass * m.bob).sum::<f64>() / m0;
-        let i0 = fixed_pitch_inertia_of(r, h, rho, &j1_prime_zeros(INERTIA_SERIES_TERMS.max(modes)), modes, m0, h0);
+        let series = InertiaSeries::new(r, rho, INERTIA_SERIES_TERMS.max(modes));
+        let i0 = fixed_pitch_inertia_of(&series, h, modes, m0, h0);
         Ok(PendulumModel { liquid_mass: m_f, modes: out, fixed: Fixed { mass: m0, position: h0, inertia: i0 } })
     }
 }

@@ -25,7 +25,7 @@
 //! differences), which is what the model's `m(t)`, `ms(t)`, `L(t, 2)`,
 //! `x0(t, 2)` need.
 
-use crate::tank::{INERTIA_SERIES_TERMS, TankError, fixed_pitch_inertia_of, j1_prime_zeros, mode_of};
+use crate::tank::{INERTIA_SERIES_TERMS, InertiaSeries, TankError, fixed_pitch_inertia_of, j1_prime_zeros, mode_of};
 use num_dual::{Dual2_64, DualNum};
 use std::f64::consts::PI;
 
@@ -148,7 +148,8 @@ pub struct Vehicle {
     tanks: Vec<DrainingTank>,
     modes: usize,
     mode_roots: Vec<f64>,
-    series_roots: Vec<f64>,
+    /// Each tank's pitch-inertia series.
+    series: Vec<InertiaSeries>,
 }
 
 fn check(what: String, value: f64, positive: bool) -> Result<(), VehicleError> {
@@ -201,13 +202,9 @@ impl Vehicle {
                 value: 0.0,
             });
         }
-        Ok(Vehicle {
-            structure,
-            tanks,
-            modes,
-            mode_roots: j1_prime_zeros(modes),
-            series_roots: j1_prime_zeros(INERTIA_SERIES_TERMS),
-        })
+        let roots = j1_prime_zeros(INERTIA_SERIES_TERMS);
+        let series = tanks.iter().map(|t| InertiaSeries::with_roots(t.diameter / 2.0, t.density, &roots)).collect();
+        Ok(Vehicle { structure, tanks, modes, mode_roots: j1_prime_zeros(modes), series })
     }
 
     /// The tanks.
@@ -268,7 +265,7 @@ impl Vehicle {
                 return Err(VehicleError::Tank { tank: j, t: t.re(), source });
             }
             let h0 = -slosh_moment / m0;
-            let i0 = fixed_pitch_inertia_of(r, h, tank.density, &self.series_roots, self.modes, m0, h0);
+            let i0 = fixed_pitch_inertia_of(&self.series[j], h, self.modes, m0, h0);
             rigid_mass += m0;
             rigid_moment += m0 * (x_liquid + h0);
             own_pitch += i0;

@@ -269,18 +269,17 @@ fn the_frozen_model_has_the_rigid_lid_inertia_with_any_number_of_modes() {
 /// deep) to deep (nearly all of them summed in closed form).
 #[test]
 fn the_inertias_depth_derivatives_are_those_of_finite_differences() {
-    use eom_models::tank::{fixed_pitch_inertia_of, impulsive_pitch_inertia_of};
+    use eom_models::tank::{InertiaSeries, fixed_pitch_inertia_of, impulsive_pitch_inertia_of};
     use num_dual::Dual2_64;
-    let xis = j1_prime_zeros(400);
     let (r, rho) = (0.65, 1000.0);
+    let series = InertiaSeries::new(r, rho, 400);
     let (m0, h0) = (350.0, -0.2);
     for h in [0.05, 0.3, 0.65, 1.3, 5.25] {
-        let imp = |h: f64| impulsive_pitch_inertia_of(r, h, rho, &xis);
-        let fix = |h: f64| fixed_pitch_inertia_of(r, h, rho, &xis, 3, m0, h0);
+        let imp = |h: f64| impulsive_pitch_inertia_of(&series, h);
+        let fix = |h: f64| fixed_pitch_inertia_of(&series, h, 3, m0, h0);
         let hd = Dual2_64::new(h, 1.0, 0.0);
         let (md, h0d) = (Dual2_64::from(m0), Dual2_64::from(h0));
-        let duals =
-            [impulsive_pitch_inertia_of(r, hd, rho, &xis), fixed_pitch_inertia_of(r, hd, rho, &xis, 3, md, h0d)];
+        let duals = [impulsive_pitch_inertia_of(&series, hd), fixed_pitch_inertia_of(&series, hd, 3, md, h0d)];
         for (f, d) in [(&imp as &dyn Fn(f64) -> f64, duals[0]), (&fix, duals[1])] {
             assert!((d.re - f(h)).abs() <= 1e-13 * f(h).abs(), "value at h = {h}");
             let e = 1e-4 * h;
