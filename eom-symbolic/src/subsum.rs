@@ -79,54 +79,57 @@ fn rest(product: bool, c: f64, r: f64, ac: f64) -> Option<f64> {
 pub fn share(tape: Tape) -> Tape {
     let n = tape.ops.len();
     let all: Vec<Option<Terms>> = tape.ops.iter().map(terms).collect();
-    // the sums (products) of two or more terms that contain each slot
-    let mut postings: [Vec<Vec<u32>>; 2] = [vec![Vec::new(); n], vec![Vec::new(); n]];
+    let candidate = |s: &Terms| s.t.len() >= 2;
+    // How many sums (products) of two or more terms contain each slot; each
+    // such sum is filed under its rarest slot: a sum inside another holds
+    // that slot too, and a rare slot's file is short (a common factor such
+    // as the vehicle's mass is in hundreds of products).
+    let mut count: [Vec<u32>; 2] = [vec![0; n], vec![0; n]];
+    for s in all.iter().flatten().filter(|s| candidate(s)) {
+        for &(x, _) in &s.t {
+            count[s.product as usize][x] += 1;
+        }
+    }
+    let mut filed: [Vec<Vec<u32>>; 2] = [vec![Vec::new(); n], vec![Vec::new(); n]];
     for (a, s) in all.iter().enumerate() {
         if let Some(s) = s
-            && s.t.len() >= 2
+            && candidate(s)
         {
-            for &(x, _) in &s.t {
-                postings[s.product as usize][x].push(a as u32);
-            }
+            let kind = s.product as usize;
+            let rarest = s.t.iter().map(|&(x, _)| x).min_by_key(|&x| (count[kind][x], x)).unwrap_or_default();
+            filed[kind][rarest].push(a as u32);
         }
     }
     let mut ops = tape.ops.clone();
-    let mut hits = vec![0u32; n];
-    let mut touched: Vec<u32> = Vec::new();
+    // the slots of the terms left of the sum being rewritten
+    let mut inside = vec![false; n];
     for (b, s) in all.iter().enumerate() {
         let Some(Terms { product, c, t }) = s else { continue };
         let (product, size) = (*product, t.len());
         if size < 3 {
             continue;
         }
-        let post = &postings[product as usize];
+        let file = &filed[product as usize];
         let mut left = t.clone();
+        for &(x, _) in &left {
+            inside[x] = true;
+        }
         let mut c = *c;
         let mut used: Vec<(f64, usize)> = Vec::new();
         loop {
-            for &(x, _) in &left {
-                for &a in &post[x] {
-                    if hits[a as usize] == 0 {
-                        touched.push(a);
-                    }
-                    hits[a as usize] += 1;
-                }
-            }
             // candidates: wholly inside the terms left, strictly smaller
             // than the original, largest first
-            let mut cands: Vec<(usize, usize)> = touched
+            let mut cands: Vec<(usize, usize)> = left
                 .iter()
+                .flat_map(|&(x, _)| &file[x])
                 .map(|&a| a as usize)
                 .filter(|&a| a != b)
                 .filter_map(|a| {
-                    let len = all[a].as_ref().map_or(0, |s| s.t.len());
-                    (hits[a] as usize == len && len < size).then_some((len, a))
+                    let s = all[a].as_ref()?;
+                    let len = s.t.len();
+                    (len < size && s.t.iter().all(|&(x, _)| inside[x])).then_some((len, a))
                 })
                 .collect();
-            for &a in &touched {
-                hits[a as usize] = 0;
-            }
-            touched.clear();
             cands.sort_by(|x, y| y.cmp(x));
             let pick = cands.into_iter().find_map(|(_, a)| {
                 let s = all[a].as_ref()?;
@@ -137,10 +140,16 @@ pub fn share(tape: Tape) -> Tape {
             c = c_left;
             used.push((r, a));
             let at = all[a].as_ref().map(|s| s.t.as_slice()).unwrap_or_default();
-            left.retain(|&(x, _)| at.binary_search_by_key(&x, |&(s, _)| s).is_err());
+            for &(x, _) in at {
+                inside[x] = false;
+            }
+            left.retain(|&(x, _)| inside[x]);
             if left.len() < 2 {
                 break;
             }
+        }
+        for &(x, _) in &left {
+            inside[x] = false;
         }
         if used.is_empty() {
             continue;
