@@ -21,6 +21,7 @@ use crate::ast;
 use crate::equations::Equations;
 use crate::error::{Error, Errors, Loc};
 use crate::expr::{ExprId, SymId, SymKind};
+use crate::linearize::Block;
 use crate::model::{Family, Table};
 use crate::num::Num;
 use crate::tape::{Op, Tape};
@@ -384,19 +385,18 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     let terms_args = quote!(#args, a: &#pr::nalgebra::SVector<f64, #nv>);
     let outputs = jac.outputs();
     let tape = crate::tape::compile(&eq.model.pool, &outputs);
-    let blocks = jac.blocks().map(|b| (format_ident!("{}", b.field), b.first, b.rows, b.cols));
+    let blocks = jac.blocks();
     let terms_body = if tape.op_count() > TAPE_OPS {
         jacobian_terms_from_tape(&eq, tape, &blocks)
     } else {
         jacobian_terms_compiled(&eq, &tape, &outputs, &blocks)
     };
     let zero = |e: ExprId| eq.model.pool.is_zero(e);
-    // the accelerations' blocks
-    let (base_x, base_u) = (blocks[2].1, blocks[3].1);
     // The acceleration columns that are not zero by structure: one solve each.
-    let nonzero = |base: usize, width: usize, k: usize| (0..nv).any(|i| !zero(outputs[base + i * width + k]));
-    let cols_x: Vec<usize> = (0..n).filter(|&k| nonzero(base_x, n, k)).collect();
-    let cols_u: Vec<usize> = (0..nu).filter(|&c| nonzero(base_u, nu, c)).collect();
+    let nonzero = |b: &Block, k: usize| (0..b.rows).any(|i| !zero(outputs[b.at(i, k)]));
+    let [_, _, accel_x, accel_u] = &blocks;
+    let cols_x: Vec<usize> = (0..n).filter(|&k| nonzero(accel_x, k)).collect();
+    let cols_u: Vec<usize> = (0..nu).filter(|&c| nonzero(accel_u, c)).collect();
     let input_names = eq.model.inputs.elements.iter().map(|e| e.name.as_str());
     let terms = quote!(#pr::JacobianTerms<#nq, #nv, #n, #nu>);
     let terms_new = quote!(#pr::JacobianTerms::<#nq, #nv, #n, #nu>);
@@ -460,17 +460,13 @@ pub const TAPE_OPS: usize = 8000;
 
 /// The body of a compiled `jacobian_terms`: its tape as straight-line code,
 /// each structurally non-zero entry stored into `j`.
-fn jacobian_terms_compiled(
-    eq: &Equations,
-    tape: &Tape,
-    outputs: &[ExprId],
-    blocks: &[(Ident, usize, usize, usize); 4],
-) -> TokenStream {
+fn jacobian_terms_compiled(eq: &Equations, tape: &Tape, outputs: &[ExprId], blocks: &[Block; 4]) -> TokenStream {
     let (mut body, outs) = emit_tape(eq, tape);
-    for (field, base, rows, cols) in blocks {
-        for i in 0..*rows {
-            for k in 0..*cols {
-                let idx = base + i * cols + k;
+    for b in blocks {
+        let field = format_ident!("{}", b.field);
+        for i in 0..b.rows {
+            for k in 0..b.cols {
+                let idx = b.at(i, k);
                 if !eq.model.pool.is_zero(outputs[idx]) {
                     let v = &outs[idx];
                     body.extend(quote!(j.#field[(#i, #k)] = #v;));
@@ -488,7 +484,7 @@ fn jacobian_terms_compiled(
 /// symbols' values from the arguments, evaluates the tape
 /// ([`eom_tape::Program::eval`], the interpreter's arithmetic) and copies
 /// its outputs, block by block, into `j`.
-fn jacobian_terms_from_tape(eq: &Equations, mut tape: Tape, blocks: &[(Ident, usize, usize, usize); 4]) -> TokenStream {
+fn jacobian_terms_from_tape(eq: &Equations, mut tape: Tape, blocks: &[Block; 4]) -> TokenStream {
     let pr = quote!(::eom::__private);
     let mut loads = Vec::new();
     let mut index = std::collections::HashMap::new();
@@ -505,7 +501,8 @@ fn jacobian_terms_from_tape(eq: &Equations, mut tape: Tape, blocks: &[(Ident, us
     let ns = loads.len();
     let stores = loads.iter().enumerate().map(|(k, l)| quote!(x[#k] = #l;));
     let text = tape.to_text();
-    let copies = blocks.iter().map(|(field, base, rows, cols)| {
+    let copies = blocks.iter().map(|b| {
+        let (field, base, rows, cols) = (format_ident!("{}", b.field), b.first, b.rows, b.cols);
         quote! {
             for i in 0..#rows {
                 for k in 0..#cols {
