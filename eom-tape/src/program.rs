@@ -109,6 +109,24 @@ pub struct Program {
     outputs: Vec<u32>,
 }
 
+/// `x + y` or `x − y` as one instruction, for a sum of two terms without a
+/// constant whose coefficients are ±1, not both −1.
+fn pair_sum(c: f64, ts: &[(f64, usize)]) -> Option<Code> {
+    let &[(ka, a), (kb, b)] = ts else { return None };
+    let (a, b) = (a as u32, b as u32);
+    if c != 0.0 {
+        None
+    } else if ka == 1.0 && kb == 1.0 {
+        Some(Code::Add2(a, b))
+    } else if ka == 1.0 && kb == -1.0 {
+        Some(Code::Sub2(a, b))
+    } else if ka == -1.0 && kb == 1.0 {
+        Some(Code::Sub2(b, a))
+    } else {
+        None
+    }
+}
+
 impl Tape {
     /// The tape laid out for [`Program::eval`].
     pub fn program(&self) -> Program {
@@ -117,25 +135,12 @@ impl Tape {
             let code = match op {
                 Op::Const(c) => Code::Const(*c),
                 Op::Sym(s) => Code::Sym(s.0),
-                Op::Add(c, ts) if *c == 0.0 && ts.len() == 2 && ts.iter().all(|t| t.0.abs() == 1.0) => {
-                    let [(ka, a), (kb, b)] = [ts[0], ts[1]];
-                    let (a, b) = (a as u32, b as u32);
-                    match (ka > 0.0, kb > 0.0) {
-                        (true, true) => Code::Add2(a, b),
-                        (true, false) => Code::Sub2(a, b),
-                        (false, true) => Code::Sub2(b, a),
-                        (false, false) => {
-                            p.terms.extend([(ka, a), (kb, b)]);
-                            Code::Add { c: 0.0, end: p.terms.len() as u32 }
-                        }
-                    }
-                }
-                Op::Mul(c, fs) if *c == 1.0 && fs.len() == 2 && fs.iter().all(|f| f.1 == Num::int(1)) => {
-                    Code::Mul2(fs[0].0 as u32, fs[1].0 as u32)
-                }
-                Op::Add(c, ts) => {
+                Op::Add(c, ts) => pair_sum(*c, ts).unwrap_or_else(|| {
                     p.terms.extend(ts.iter().map(|&(k, i)| (k, i as u32)));
                     Code::Add { c: *c, end: p.terms.len() as u32 }
+                }),
+                Op::Mul(c, fs) if *c == 1.0 && fs.len() == 2 && fs.iter().all(|f| f.1 == Num::int(1)) => {
+                    Code::Mul2(fs[0].0 as u32, fs[1].0 as u32)
                 }
                 Op::Mul(c, fs) => {
                     p.factors.extend(fs.iter().map(|&(i, k)| (i as u32, Power::of(k))));
