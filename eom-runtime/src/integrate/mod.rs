@@ -1,9 +1,12 @@
 //! Integration of a [`System`] with a choice of method, behind one function.
 //!
-//! The methods come from the `differential-equations` crate: classical
-//! fixed-step RK4, Dormand–Prince 5(4) with error control and dense output,
-//! and Kværnø's implicit, L-stable ESDIRK 5(4) for stiff systems (fast
-//! bending modes). What this module adds is the contract of eom:
+//! Classical fixed-step RK4 and Kværnø's implicit, L-stable ESDIRK 5(4)
+//! for stiff systems (fast bending modes) come from the
+//! `differential-equations` crate; Dormand–Prince 5(4) with error control
+//! and dense output is this crate's (`dopri5.rs`: the crate's steps and
+//! numbers bit for bit, in buffers that are not allocated again a step;
+//! a dispersion run 3.6 % fewer instructions). What this module adds is
+//! the contract of eom:
 //!
 //! * outputs at a fixed interval, interpolated from the dense output, or at
 //!   every step, handed to a sink as they are produced (nothing is kept);
@@ -14,6 +17,7 @@
 //!   quaternions; a compiled model projects only once the norm has drifted,
 //!   see [`crate::model::DRIFT`]), and the restarts it causes are counted.
 
+mod dopri5;
 mod ode;
 mod sampler;
 
@@ -22,7 +26,7 @@ use crate::system::System;
 use differential_equations::prelude::*;
 use nalgebra::DVector;
 use ode::Ode;
-use sampler::Sampler;
+use sampler::{CrateSampler, Sampler};
 
 /// An integration method and its settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -139,27 +143,19 @@ pub fn integrate(
     if sys.project(&mut projected) {
         x0v = DVector::from_vec(projected);
     }
-    let ode = Ode::new(sys, matches!(opts.method, Method::Dopri5 { .. }));
-    let mut sampler = Sampler::new(sys, &ode, t0, tf, opts.output_step, sink);
+    if let Method::Dopri5 { rtol, atol, h_max } = opts.method {
+        return dopri5_run(sys, t0, &x0v, tf, opts, (rtol, atol, h_max), sink, &fail);
+    }
+    let ode = Ode::new(sys);
+    let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink);
+    let mut handler = CrateSampler { sampler: &mut sampler, ode: &ode };
     let problem = IVP::ode(&ode, t0, tf, x0v);
     let result = match opts.method {
         Method::Rk4 { h } => {
             if !(h > 0.0 && h.is_finite()) {
                 return Err(fail(SimErrorKind::BadInput(format!("RK4 step {h} must be positive")), t0, x0.to_vec()));
             }
-            problem.method(ExplicitRungeKutta::rk4(h)).solout(&mut sampler).solve()
-        }
-        Method::Dopri5 { rtol, atol, h_max } => {
-            let mut m = ExplicitRungeKutta::dopri5()
-                .rtol(rtol)
-                .atol(atol)
-                .h_max(h_max.min(tf - t0))
-                .h_min(opts.h_min)
-                .max_steps(opts.max_steps);
-            if let Some(h0) = opts.h0 {
-                m = m.h0(h0);
-            }
-            problem.method(m).solout(&mut sampler).solve()
+            problem.method(ExplicitRungeKutta::rk4(h)).solout(&mut handler).solve()
         }
         Method::Implicit { rtol, atol, h_max } => {
             let mut m = DiagonallyImplicitRungeKutta::kvaerno745()
@@ -171,8 +167,9 @@ pub fn integrate(
             if let Some(h0) = opts.h0 {
                 m = m.h0(h0);
             }
-            problem.method(m).solout(&mut sampler).solve()
+            problem.method(m).solout(&mut handler).solve()
         }
+        Method::Dopri5 { .. } => unreachable!("flown by dopri5_run above"),
     };
     let (outputs, restarts) = (sampler.outputs, sampler.restarts);
     let sampler_error = sampler.error.take();
@@ -197,6 +194,57 @@ pub fn integrate(
             })
         }
         Err(e) => Err(crate_error(e, &names)),
+    }
+}
+
+/// [`integrate`] with this crate's Dormand–Prince ([`dopri5`]).
+#[allow(clippy::too_many_arguments)]
+fn dopri5_run(
+    sys: &dyn System,
+    t0: f64,
+    x0: &DVector<f64>,
+    tf: f64,
+    opts: &Options,
+    (rtol, atol, h_max): (f64, f64, f64),
+    sink: &mut Sink<'_>,
+    fail: &dyn Fn(SimErrorKind, f64, Vec<f64>) -> SimError,
+) -> Result<Stats, SimError> {
+    let settings = dopri5::Settings {
+        rtol,
+        atol,
+        h_max: h_max.min(tf - t0),
+        h_min: opts.h_min,
+        max_steps: opts.max_steps,
+        h0: opts.h0,
+    };
+    let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink);
+    let mut observe = |s: &dopri5::Step<'_>| {
+        let mut interpolate = |t: f64| {
+            (s.t_prev..=s.t).contains(&t).then(|| {
+                let mut y = vec![0.0; s.y.len()];
+                s.interpolate(t, &mut y);
+                y
+            })
+        };
+        sampler.after_step(s.t, s.t_prev, s.y, s.y_prev, &mut interpolate)
+    };
+    let result = dopri5::solve(sys, t0, tf, x0.as_slice(), settings, &mut observe);
+    let (outputs, restarts) = (sampler.outputs, sampler.restarts);
+    match result {
+        Err(dopri5::Failure::Eval(t, x, e)) => Err(fail(SimErrorKind::Eval(e), t, x)),
+        Err(dopri5::Failure::StepSize(t, x)) => Err(fail(SimErrorKind::StepSizeCollapse, t, x)),
+        Err(dopri5::Failure::MaxSteps(t, x)) => Err(fail(SimErrorKind::MaxSteps, t, x)),
+        Err(dopri5::Failure::BadInput(m)) => Err(fail(SimErrorKind::BadInput(m), f64::NAN, vec![])),
+        Ok(counts) => match sampler.error.take() {
+            Some((kind, t, x)) => Err(fail(kind, t, x)),
+            None => Ok(Stats {
+                rhs_evals: counts.evals,
+                accepted: counts.accepted,
+                rejected: counts.rejected,
+                outputs,
+                restarts,
+            }),
+        },
     }
 }
 

@@ -1,6 +1,7 @@
 //! The output strategy: fixed-interval samples from the dense output (or
 //! every step), checks for failure after every step, projection.
 
+use super::dopri5::Next;
 use super::ode::Ode;
 use crate::error::{EvalError, SimErrorKind};
 use crate::model::SINGULARITY_MARGIN;
@@ -10,7 +11,6 @@ use nalgebra::DVector;
 
 pub(crate) struct Sampler<'a, 'b> {
     sys: &'a dyn System,
-    ode: &'a Ode<'a>,
     t0: f64,
     tf: f64,
     step: Option<f64>,
@@ -25,17 +25,9 @@ pub(crate) struct Sampler<'a, 'b> {
 }
 
 impl<'a, 'b> Sampler<'a, 'b> {
-    pub(crate) fn new(
-        sys: &'a dyn System,
-        ode: &'a Ode<'a>,
-        t0: f64,
-        tf: f64,
-        step: Option<f64>,
-        sink: &'b mut super::Sink<'b>,
-    ) -> Self {
+    pub(crate) fn new(sys: &'a dyn System, t0: f64, tf: f64, step: Option<f64>, sink: &'b mut super::Sink<'b>) -> Self {
         Sampler {
             sys,
-            ode,
             t0,
             tf,
             step,
@@ -69,7 +61,103 @@ impl<'a, 'b> Sampler<'a, 'b> {
     }
 }
 
-impl Solout<f64, DVector<f64>> for &mut Sampler<'_, '_> {
+impl Sampler<'_, '_> {
+    /// After the accepted step `(t_prev, y_prev) → (t_curr, y_curr)` (and
+    /// once at the start, with `t_prev = t_curr`): the outputs it covers,
+    /// from `interpolate` (`None` outside the step: the step's end is
+    /// used), the failure checks and the projection.
+    pub(crate) fn after_step(
+        &mut self,
+        t_curr: f64,
+        t_prev: f64,
+        y_curr: &[f64],
+        y_prev: &[f64],
+        interpolate: &mut dyn FnMut(f64) -> Option<Vec<f64>>,
+    ) -> Next {
+        if y_curr.iter().any(|v| !v.is_finite()) {
+            self.error = Some((SimErrorKind::NonFiniteState, t_curr, y_curr.to_vec()));
+            return Next::Stop;
+        }
+        if !self.started {
+            self.started = true;
+            if self.step.is_some() || t_prev == self.t0 {
+                if !self.emit(self.t0, y_prev) {
+                    return Next::Stop;
+                }
+                self.next = 1;
+            }
+        }
+        match self.step {
+            None => {
+                if t_curr > t_prev && !self.emit(t_curr, y_curr) {
+                    return Next::Stop;
+                }
+            }
+            Some(dt) => {
+                // Every sample before t_prev was emitted by an earlier step.
+                while !self.done {
+                    let ts = (self.t0 + self.next as f64 * dt).min(self.tf);
+                    if ts > t_curr + 1e-9 * dt {
+                        break;
+                    }
+                    let y = if (ts - t_curr).abs() <= 1e-9 * dt {
+                        y_curr.to_vec()
+                    } else {
+                        interpolate(ts).unwrap_or_else(|| y_curr.to_vec())
+                    };
+                    if !self.emit(ts, &y) {
+                        return Next::Stop;
+                    }
+                    self.done = ts >= self.tf;
+                    self.next += 1;
+                }
+            }
+        }
+        // Kinematic singularity: too close, or crossed within the step.
+        match self.sys.margin(t_curr, y_curr) {
+            Ok(m) => {
+                let crossed = self
+                    .margin
+                    .is_some_and(|prev: f64| prev.is_finite() && m.is_finite() && prev.signum() != m.signum());
+                if m.is_nan() || m.abs() < SINGULARITY_MARGIN || crossed {
+                    // Where it crossed, by linear interpolation of the measure.
+                    let (t, y) = match self.margin {
+                        Some(prev) if crossed => {
+                            let ts = t_prev + (t_curr - t_prev) * prev / (prev - m);
+                            (ts, interpolate(ts).unwrap_or_else(|| y_curr.to_vec()))
+                        }
+                        _ => (t_curr, y_curr.to_vec()),
+                    };
+                    self.error = Some((SimErrorKind::Eval(EvalError::KinematicSingularity { margin: m }), t, y));
+                    return Next::Stop;
+                }
+                self.margin = Some(m);
+            }
+            Err(e) => {
+                self.error = Some((SimErrorKind::Eval(e), t_curr, y_curr.to_vec()));
+                return Next::Stop;
+            }
+        }
+        // Projection (unit quaternions); not within the last two steps: a
+        // modified state restarts the solver, whose first-step estimate
+        // must fit in what is left (the outputs are projected anyway).
+        let mut y = y_curr.to_vec();
+        if self.tf - t_curr > 2.0 * (t_curr - t_prev) && self.sys.project(&mut y) {
+            self.restarts += 1;
+            return Next::Restart(y);
+        }
+        Next::Continue
+    }
+}
+
+/// The sampler as the crate's output handler (RK4 and the implicit
+/// method), with the adapter's evaluation failures as a stop.
+pub(crate) struct CrateSampler<'s, 'a, 'b> {
+    pub(crate) sampler: &'s mut Sampler<'a, 'b>,
+    pub(crate) ode: &'s Ode<'s>,
+}
+
+impl Solout<f64, DVector<f64>> for &mut CrateSampler<'_, '_, '_> {
     fn solout<I>(
         &mut self,
         t_curr: f64,
@@ -85,82 +173,11 @@ impl Solout<f64, DVector<f64>> for &mut Sampler<'_, '_> {
         if self.ode.failed() {
             return ControlFlag::Terminate;
         }
-        if y_curr.iter().any(|v| !v.is_finite()) {
-            self.error = Some((SimErrorKind::NonFiniteState, t_curr, y_curr.as_slice().to_vec()));
-            return ControlFlag::Terminate;
+        let mut interpolate = |t: f64| interpolator.interpolate(t).ok().map(|y| y.as_slice().to_vec());
+        match self.sampler.after_step(t_curr, t_prev, y_curr.as_slice(), y_prev.as_slice(), &mut interpolate) {
+            Next::Continue => ControlFlag::Continue,
+            Next::Stop => ControlFlag::Terminate,
+            Next::Restart(y) => ControlFlag::ModifyState(t_curr, DVector::from_vec(y)),
         }
-        if !self.started {
-            self.started = true;
-            if self.step.is_some() || t_prev == self.t0 {
-                if !self.emit(self.t0, y_prev.as_slice()) {
-                    return ControlFlag::Terminate;
-                }
-                self.next = 1;
-            }
-        }
-        match self.step {
-            None => {
-                if t_curr > t_prev && !self.emit(t_curr, y_curr.as_slice()) {
-                    return ControlFlag::Terminate;
-                }
-            }
-            Some(dt) => {
-                // Every sample before t_prev was emitted by an earlier step.
-                while !self.done {
-                    let ts = (self.t0 + self.next as f64 * dt).min(self.tf);
-                    if ts > t_curr + 1e-9 * dt {
-                        break;
-                    }
-                    let y = if (ts - t_curr).abs() <= 1e-9 * dt {
-                        y_curr.clone()
-                    } else {
-                        interpolator.interpolate(ts).unwrap_or_else(|_| y_curr.clone())
-                    };
-                    if !self.emit(ts, y.as_slice()) {
-                        return ControlFlag::Terminate;
-                    }
-                    self.done = ts >= self.tf;
-                    self.next += 1;
-                }
-            }
-        }
-        // Kinematic singularity: too close, or crossed within the step.
-        match self.sys.margin(t_curr, y_curr.as_slice()) {
-            Ok(m) => {
-                let crossed = self
-                    .margin
-                    .is_some_and(|prev: f64| prev.is_finite() && m.is_finite() && prev.signum() != m.signum());
-                if m.is_nan() || m.abs() < SINGULARITY_MARGIN || crossed {
-                    // Where it crossed, by linear interpolation of the measure.
-                    let (t, y) = match self.margin {
-                        Some(prev) if crossed => {
-                            let ts = t_prev + (t_curr - t_prev) * prev / (prev - m);
-                            (ts, interpolator.interpolate(ts).unwrap_or_else(|_| y_curr.clone()))
-                        }
-                        _ => (t_curr, y_curr.clone()),
-                    };
-                    self.error = Some((
-                        SimErrorKind::Eval(EvalError::KinematicSingularity { margin: m }),
-                        t,
-                        y.as_slice().to_vec(),
-                    ));
-                    return ControlFlag::Terminate;
-                }
-                self.margin = Some(m);
-            }
-            Err(e) => {
-                self.error = Some((SimErrorKind::Eval(e), t_curr, y_curr.as_slice().to_vec()));
-                return ControlFlag::Terminate;
-            }
-        }
-        // Projection (unit quaternions); not within the last two steps: a
-        // modified state restarts the solver, whose first-step estimate
-        // must fit in what is left (the outputs are projected anyway).
-        let mut y = y_curr.as_slice().to_vec();
-        if self.tf - t_curr > 2.0 * (t_curr - t_prev) && self.sys.project(&mut y) {
-            self.restarts += 1;
-            return ControlFlag::ModifyState(t_curr, DVector::from_vec(y));
-        }
-        ControlFlag::Continue
     }
 }
