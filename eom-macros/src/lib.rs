@@ -12,7 +12,7 @@ use quote::quote;
 /// Derives equations of motion from a model and emits Rust code for them.
 ///
 /// ```ignore
-/// eom::model!(file = "models/cart_pole.eom");   // path relative to CARGO_MANIFEST_DIR
+/// eom::model!(file = "models/cart_pole.eom");   // relative to CARGO_MANIFEST_DIR, else to this file's folder
 /// eom::model!(file = "models/cart_pole.eom", linearize);   // also the Jacobians
 /// eom::model! { model Pendulum { parameters { m, l, g } coordinates { th } ... } }
 /// eom::model! { #[linearize] model Pendulum { ... } }
@@ -107,16 +107,29 @@ fn expand(input: TokenStream) -> TokenStream {
     }
 }
 
+/// The model file `rel`: relative to the invoking crate's directory
+/// (`CARGO_MANIFEST_DIR`) or, if it is not there, to the directory of the
+/// source file that invokes the macro (as `include_str!` resolves).
 fn expand_file(lit: &syn::LitStr, opts: Options) -> TokenStream {
     let rel = lit.value();
     let base = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into());
-    let path = std::path::Path::new(&base).join(&rel);
-    let src = match std::fs::read_to_string(&path) {
-        Ok(s) => s,
+    let in_crate = std::path::Path::new(&base).join(&rel);
+    let beside = lit.span().unwrap().local_file().and_then(|f| Some(f.parent()?.join(&rel)));
+    let read = std::fs::read_to_string(&in_crate).map(|s| (s, in_crate.clone())).or_else(|e| match &beside {
+        Some(p) => std::fs::read_to_string(p).map(|s| (s, p.clone())),
+        None => Err(e),
+    });
+    let (src, path) = match read {
+        Ok(v) => v,
         Err(e) => {
+            // the two places as the user names them: the absolute paths
+            // depend on where cargo builds
             return syn::Error::new(
                 lit.span(),
-                format!("cannot read model file `{rel}` (looked for {}): {e}", path.display()),
+                format!(
+                    "cannot read model file `{rel}`, relative to the crate's directory (CARGO_MANIFEST_DIR) \
+                     or to the directory of this source file: {e}"
+                ),
             )
             .to_compile_error();
         }

@@ -1,5 +1,5 @@
-// trybuild compiles this in target/tests/trybuild/eom-ui, which is what
-// CARGO_MANIFEST_DIR names there: the path climbs back to the repository.
-eom::model!(file = "../../../../eom-ui/tests/ui/files/bad_model.eom");
+// Not under the crate's directory as trybuild builds it (its own project
+// under the target directory): found beside this file.
+eom::model!(file = "bad_model.eom");
 
 fn main() {}
