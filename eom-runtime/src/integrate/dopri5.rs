@@ -6,9 +6,12 @@
 //! the same steps and produces the same numbers bit for bit (the test
 //! below flies both). What this file does differently:
 //!
-//! * first same as last: the seventh stage, evaluated at the new solution,
-//!   is the next step's first (the crate evaluated the new solution again,
-//!   seven evaluations an accepted step);
+//! * first same as last: the seventh stage, evaluated at the new solution
+//!   summed in the stages' order, is the next step's first where that sum
+//!   and the solution's agree to rounding ([`same_point`]; else the new
+//!   solution is evaluated). The crate alone evaluated the new solution
+//!   again, seven evaluations an accepted step; eom's adapter to it kept
+//!   the stage the same way;
 //! * the first derivative of the step-size estimate is the first step's
 //!   (the crate evaluated it twice);
 //! * no allocation a step: the stages, the stage state and the dense
@@ -26,6 +29,14 @@
 //! `skᵢ = atol + rtol max(|yᵢ|, |y₁ᵢ|)`. A step is accepted when the norm
 //! is at most 1; the next step is `h · clamp(0.9 ‖err‖^(−1/5), 0.2, 10)`,
 //! not larger than `h` right after a rejection, within `[h_min, h_max]`.
+//!
+//! Between steps the outputs are the cubic Hermite interpolant through both
+//! ends and their derivatives. The crate's table also carries the
+//! coefficients of the method's order-4 continuous extension, but its step
+//! reads another row of the table, all zeros, so its dense output is this
+//! cubic one. With the order-4 extension the campaign's metrics moved by
+//! at most 0.37 % and were no closer to a converged reference
+//! (docs/speed.md, "What sets a dispersion run's steps").
 
 use crate::error::EvalError;
 use crate::system::System;
