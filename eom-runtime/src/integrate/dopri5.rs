@@ -326,10 +326,9 @@ pub(crate) fn solve(
             let r = e / sk;
             err += r * r;
         }
-        let mut deno = err + 0.01 * 0.0;
-        if deno <= 0.0 {
-            deno = 1.0;
-        }
+        // the crate's `h · err · (1 / (deno n))^½` with `deno = err` (its
+        // second error term is DOP853's), 1 where `err` is zero
+        let deno = if err <= 0.0 { 1.0 } else { err };
         let err = h.abs() * err * (1.0 / (deno * n as f64)).sqrt();
         // max then min, not clamp: a NaN error gives the smallest factor
         #[allow(clippy::manual_clamp)]
@@ -372,7 +371,6 @@ pub(crate) fn solve(
                 Next::Restart(ym) => {
                     y.copy_from_slice(&ym);
                     h = restart(&mut sv, t, &y)?;
-                    after_rejection = false;
                 }
             }
             if (tf - t).abs() <= eps10 {

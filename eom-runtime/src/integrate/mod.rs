@@ -144,7 +144,7 @@ pub fn integrate(
         x0v = DVector::from_vec(projected);
     }
     if let Method::Dopri5 { rtol, atol, h_max } = opts.method {
-        return dopri5_run(sys, t0, &x0v, tf, opts, (rtol, atol, h_max), sink, &fail);
+        return dopri5_run(sys, t0, x0v.as_slice(), tf, opts, (rtol, atol, h_max), sink, &fail);
     }
     let ode = Ode::new(sys);
     let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink);
@@ -202,7 +202,7 @@ pub fn integrate(
 fn dopri5_run(
     sys: &dyn System,
     t0: f64,
-    x0: &DVector<f64>,
+    x0: &[f64],
     tf: f64,
     opts: &Options,
     (rtol, atol, h_max): (f64, f64, f64),
@@ -228,7 +228,7 @@ fn dopri5_run(
         };
         sampler.after_step(s.t, s.t_prev, s.y, s.y_prev, &mut interpolate)
     };
-    let result = dopri5::solve(sys, t0, tf, x0.as_slice(), settings, &mut observe);
+    let result = dopri5::solve(sys, t0, tf, x0, settings, &mut observe);
     let (outputs, restarts) = (sampler.outputs, sampler.restarts);
     match result {
         Err(dopri5::Failure::Eval(t, x, e)) => Err(fail(SimErrorKind::Eval(e), t, x)),
