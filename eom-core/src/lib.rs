@@ -19,6 +19,7 @@ pub use eom_runtime::{Compiled, Energy, Method, Model, Options, SimError, System
 #[doc(hidden)]
 pub mod __private {
     pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, solve_planned};
+    pub use eom_tape::trig::{cos, sin, sin_cos};
     pub use eom_tape::{Program, Tape};
     pub use nalgebra;
     pub use serde;

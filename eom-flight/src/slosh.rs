@@ -40,6 +40,7 @@
 //! it is not built in. The hinge force `F_h = −Σ R` is the lateral load on
 //! the tanks.
 
+use eom_tape::trig::{cos, sin};
 use nalgebra::Vector3;
 
 /// A value with its first and second time derivative.
@@ -111,8 +112,9 @@ pub fn loads(bobs: impl IntoIterator<Item = Bob>, body: &BodyMotion, locked: boo
     for b in bobs {
         let (len, x0) = (b.length, b.hinge);
         let (z, y) = (b.psi_z, b.psi_y);
-        let (sz, cz) = z.value.sin_cos();
-        let (sy, cy) = y.value.sin_cos();
+        // the model's sine and cosine (eom_tape::trig), as its equations
+        let (sz, cz) = (sin(z.value), cos(z.value));
+        let (sy, cy) = (sin(y.value), cos(y.value));
         let lhat = Vector3::new(-cy * cz, sy, cy * sz);
         let dz = Vector3::new(cy * sz, 0.0, cy * cz); // ∂l̂/∂ψ_z
         let dy = Vector3::new(sy * cz, cy, -sy * sz); // ∂l̂/∂ψ_y

@@ -209,21 +209,7 @@ fn reorder(tape: Tape) -> Tape {
             }
         }
     }
-    let s = |x: &usize| slot[*x];
-    let ops = order
-        .iter()
-        .map(|&i| match &tape.ops[i] {
-            Op::Const(c) => Op::Const(*c),
-            Op::Sym(y) => Op::Sym(*y),
-            Op::Add(c, ts) => Op::Add(*c, ts.iter().map(|(k, x)| (*k, s(x))).collect()),
-            Op::Mul(c, fs) => Op::Mul(*c, fs.iter().map(|(x, k)| (s(x), *k)).collect()),
-            Op::Pow(a, b) => Op::Pow(s(a), s(b)),
-            Op::Fn(f, a) => Op::Fn(*f, s(a)),
-            Op::Atan2(a, b) => Op::Atan2(s(a), s(b)),
-        })
-        .collect();
-    let outputs = tape.outputs.iter().map(s).collect();
-    Tape { ops, outputs }
+    tape.reordered(&order)
 }
 
 #[cfg(test)]

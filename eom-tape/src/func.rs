@@ -66,8 +66,8 @@ impl Func {
     /// Numeric value.
     pub fn apply(self, x: f64) -> f64 {
         match self {
-            Func::Sin => x.sin(),
-            Func::Cos => x.cos(),
+            Func::Sin => crate::trig::sin(x),
+            Func::Cos => crate::trig::cos(x),
             Func::Tan => x.tan(),
             Func::Asin => x.asin(),
             Func::Acos => x.acos(),

@@ -1,6 +1,6 @@
 //! Straight-line programs of eom's equations, apart from the symbolic
 //! engine that derives them: numbers ([`num`]), the elementary functions
-//! ([`func`]), the tape ([`tape`]: its operations and text form) and its
+//! ([`func`], sine and cosine in [`trig`]), the tape ([`tape`]: its operations and text form) and its
 //! layout for evaluation ([`program`]). The engine (`eom-symbolic`) builds
 //! tapes and re-exports these types; the runtime side (generated code
 //! through `eom-core`, the FMUs) evaluates tapes without linking the
@@ -10,6 +10,7 @@ pub mod func;
 pub mod num;
 pub mod program;
 pub mod tape;
+pub mod trig;
 
 pub use func::Func;
 pub use num::Num;

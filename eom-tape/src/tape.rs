@@ -42,6 +42,31 @@ pub struct Tape {
 }
 
 impl Tape {
+    /// The operations of `order` (slots of this tape, each operation after
+    /// its operands, no slot twice), in that order, every slot renumbered;
+    /// an operation left out must not be an operand or an output of the
+    /// ones kept.
+    pub fn reordered(&self, order: &[usize]) -> Tape {
+        let mut slot = vec![usize::MAX; self.ops.len()];
+        for (k, &i) in order.iter().enumerate() {
+            slot[i] = k;
+        }
+        let s = |x: &usize| slot[*x];
+        let ops = order
+            .iter()
+            .map(|&i| match &self.ops[i] {
+                Op::Const(c) => Op::Const(*c),
+                Op::Sym(y) => Op::Sym(*y),
+                Op::Add(c, ts) => Op::Add(*c, ts.iter().map(|(k, x)| (*k, s(x))).collect()),
+                Op::Mul(c, fs) => Op::Mul(*c, fs.iter().map(|(x, k)| (s(x), *k)).collect()),
+                Op::Pow(a, b) => Op::Pow(s(a), s(b)),
+                Op::Fn(f, a) => Op::Fn(*f, s(a)),
+                Op::Atan2(a, b) => Op::Atan2(s(a), s(b)),
+            })
+            .collect();
+        Tape { ops, outputs: self.outputs.iter().map(s).collect() }
+    }
+
     /// Number of arithmetic operations (constants and symbol loads excluded):
     /// the node count after common-subexpression elimination.
     pub fn op_count(&self) -> usize {
