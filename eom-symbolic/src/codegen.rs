@@ -760,10 +760,11 @@ fn emit_tape(eq: &Equations, tape: &Tape) -> (TokenStream, Vec<TokenStream>) {
 ///
 /// Measured against the platform's `sin` and `cos`, which LLVM merged into
 /// one `sincos` call at the first use (`cargo bench --bench rhs` and
-/// `--bench fly`, docs/speed.md): the n-link cart's evaluation and solve
-/// 129 → 112 ns (4 links), 324 → 278 ns (8), 1 595 → 1 546 ns (16); the
-/// launcher model's 2.77 → 2.71 µs. The kernels inlined instead cost the
-/// launcher 2.5 % in spills, and its calls left in place 3.9 %.
+/// `--bench fly`, docs/speed.md "Sine and cosine"): the n-link cart's
+/// evaluation and solve 132 → 112 ns (4 links), 321 → 277 ns (8),
+/// 1 597 → 1 533 ns (16); the launcher model's 2.77 → 2.71 µs. The kernels
+/// inlined instead cost the launcher 2.6 % in spills, and its calls left in
+/// place 3.9 %.
 fn pair_sin_cos(tape: &Tape) -> Tape {
     let ops = &tape.ops;
     let mut partner: Vec<Option<usize>> = vec![None; ops.len()];
@@ -953,13 +954,7 @@ mod tests {
         let paired = pair_sin_cos(&tape);
         let ops = &paired.ops;
         for (i, op) in ops.iter().enumerate() {
-            let operands: Vec<usize> = match op {
-                Op::Add(_, ts) => ts.iter().map(|t| t.1).collect(),
-                Op::Mul(_, fs) => fs.iter().map(|f| f.0).collect(),
-                Op::Fn(_, a) => vec![*a],
-                _ => vec![],
-            };
-            assert!(operands.iter().all(|&a| a < i), "operation {i} before its operands: {ops:?}");
+            assert!(op.operands().iter().all(|&a| a < i), "operation {i} before its operands: {ops:?}");
         }
         let arg = |i: usize| match ops[i] {
             Op::Fn(f, a) => Some((f, a)),

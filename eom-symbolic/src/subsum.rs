@@ -172,17 +172,6 @@ pub fn share(tape: Tape) -> Tape {
     reorder(Tape { ops, outputs: tape.outputs })
 }
 
-/// The operands of an operation.
-fn operands(op: &Op) -> Vec<usize> {
-    match op {
-        Op::Const(_) | Op::Sym(_) => Vec::new(),
-        Op::Add(_, ts) => ts.iter().map(|&(_, x)| x).collect(),
-        Op::Mul(_, fs) => fs.iter().map(|&(x, _)| x).collect(),
-        Op::Pow(a, b) | Op::Atan2(a, b) => vec![*a, *b],
-        Op::Fn(_, a) => vec![*a],
-    }
-}
-
 /// The operations the outputs need, each after its operands (depth first
 /// from the outputs in order, as [`crate::tape::build`] orders them), the
 /// slots renumbered.
@@ -202,7 +191,7 @@ fn reorder(tape: Tape) -> Tape {
                 continue;
             }
             stack.push((i, true));
-            for x in operands(&tape.ops[i]).into_iter().rev() {
+            for x in tape.ops[i].operands().into_iter().rev() {
                 if slot[x] == NONE {
                     stack.push((x, false));
                 }

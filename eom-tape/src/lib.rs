@@ -1,10 +1,10 @@
 //! Straight-line programs of eom's equations, apart from the symbolic
 //! engine that derives them: numbers ([`num`]), the elementary functions
-//! ([`func`], sine and cosine in [`trig`]), the tape ([`tape`]: its operations and text form) and its
-//! layout for evaluation ([`program`]). The engine (`eom-symbolic`) builds
-//! tapes and re-exports these types; the runtime side (generated code
-//! through `eom-core`, the FMUs) evaluates tapes without linking the
-//! engine.
+//! ([`func`], sine and cosine in [`trig`]), the tape ([`tape`]: its
+//! operations and text form) and its layout for evaluation ([`program`]).
+//! The engine (`eom-symbolic`) builds tapes and re-exports these types; the
+//! runtime side (generated code through `eom-core`, the FMUs) evaluates
+//! tapes without linking the engine.
 
 pub mod func;
 pub mod num;

@@ -32,6 +32,19 @@ pub enum Op {
     Atan2(usize, usize),
 }
 
+impl Op {
+    /// The slots this operation reads.
+    pub fn operands(&self) -> Vec<usize> {
+        match self {
+            Op::Const(_) | Op::Sym(_) => Vec::new(),
+            Op::Add(_, ts) => ts.iter().map(|&(_, x)| x).collect(),
+            Op::Mul(_, fs) => fs.iter().map(|&(x, _)| x).collect(),
+            Op::Pow(a, b) | Op::Atan2(a, b) => vec![*a, *b],
+            Op::Fn(_, a) => vec![*a],
+        }
+    }
+}
+
 /// A straight-line program computing several expressions.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Tape {
