@@ -18,7 +18,10 @@ pub use eom_runtime::{Compiled, Energy, Method, Model, Options, SimError, System
 /// Paths that generated code uses; not part of the public API.
 #[doc(hidden)]
 pub mod __private {
-    pub use eom_runtime::{Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, solve_planned};
+    pub use eom_runtime::{
+        Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, accelerations_planned,
+        kinematic_check, solve_planned,
+    };
     pub use eom_tape::trig::{cos, sin, sin_cos};
     pub use eom_tape::{Program, Tape};
     pub use nalgebra;

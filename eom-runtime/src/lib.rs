@@ -31,8 +31,8 @@ pub use error::{EvalError, SimError, SimErrorKind};
 pub use integrate::{Method, Options, Stats, integrate};
 pub use linsolve::{Cholesky, solve_spd};
 pub use model::{
-    Compiled, DRIFT, Dynamics, Energy, JacobianTerms, Model, SINGULARITY_MARGIN, groups_drifted, normalize_groups,
-    solve_planned, taylor,
+    Compiled, DRIFT, Dynamics, Energy, JacobianTerms, Model, SINGULARITY_MARGIN, accelerations_planned, groups_drifted,
+    kinematic_check, normalize_groups, solve_planned, taylor,
 };
 pub use record::CsvRecorder;
 pub use system::System;

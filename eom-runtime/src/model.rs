@@ -25,6 +25,36 @@ pub struct Energy {
 /// are 10⁴ times the body rates.
 pub const SINGULARITY_MARGIN: f64 = 1e-4;
 
+/// [`Model::accelerations`] by [`Model::dynamics`] and [`solve_planned`]:
+/// the generated models' path when their straight-line factorization
+/// fails (a pivot test or a non-finite solution), out of line so that
+/// the fast path stays small. The same errors as [`Model::accelerations`]'s
+/// default: the kinematic singularity first, then the solve's.
+#[cold]
+#[inline(never)]
+pub fn accelerations_planned<M: Model<NQ, NV>, const NQ: usize, const NV: usize>(
+    t: f64,
+    q: &SVector<f64, NQ>,
+    w: &SVector<f64, NV>,
+    p: &M::Parameters,
+    r: &M::Rates,
+    u: &M::Inputs,
+) -> Result<(SVector<f64, NQ>, SVector<f64, NV>), EvalError> {
+    let d = M::dynamics(t, q, w, p, r, u);
+    kinematic_check(d.margin)?;
+    solve_planned(M::elimination(), &d.mass, &d.forces).map(|a| (d.rates, a))
+}
+
+/// The kinematic singularity measure `margin` checked against
+/// [`SINGULARITY_MARGIN`]: [`EvalError::KinematicSingularity`] below it or
+/// for NaN.
+pub fn kinematic_check(margin: f64) -> Result<(), EvalError> {
+    if margin.is_nan() || margin.abs() < SINGULARITY_MARGIN {
+        return Err(EvalError::KinematicSingularity { margin });
+    }
+    Ok(())
+}
+
 /// One evaluation of the equations: `M der(w) = f`, `der(q) = B w`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dynamics<const NQ: usize, const NV: usize> {
@@ -121,7 +151,9 @@ pub trait Model<const NQ: usize, const NV: usize> {
     ) -> Energy;
 
     /// `der(q)` and `der(w) = M⁻¹ f`; an error for a singular mass matrix,
-    /// non-finite values or singular kinematics (gimbal lock).
+    /// non-finite values or singular kinematics (gimbal lock). Small
+    /// generated models override it with the evaluation and the
+    /// factorization in one body (the same values and errors).
     fn accelerations(
         t: f64,
         q: &SVector<f64, NQ>,
@@ -131,9 +163,7 @@ pub trait Model<const NQ: usize, const NV: usize> {
         u: &Self::Inputs,
     ) -> Result<(SVector<f64, NQ>, SVector<f64, NV>), EvalError> {
         let d = Self::dynamics(t, q, w, p, r, u);
-        if d.margin.is_nan() || d.margin.abs() < SINGULARITY_MARGIN {
-            return Err(EvalError::KinematicSingularity { margin: d.margin });
-        }
+        kinematic_check(d.margin)?;
         let a = Self::solve_mass(&d.mass, &d.forces)?;
         Ok((d.rates, a))
     }

@@ -218,6 +218,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
     });
     let (body, outs) = emit_tape(eq, &tape);
     let inline = if tape.op_count() <= INLINE_OPS { quote!(#[inline]) } else { quote!() };
+    let pr = quote!(::eom::__private);
     let mut m_sets = Vec::new();
     for i in 0..nv {
         for j in 0..nv {
@@ -236,14 +237,11 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
         .filter(|&(i, j)| !m.pool.is_zero(eq.mass[i * nv + j]))
         .collect();
     let pattern: Vec<TokenStream> = pairs.iter().map(|(i, j)| quote!((#i, #j))).collect();
-    let pr = quote!(::eom::__private);
     let solve = crate::factor::solve_body(
         nv,
         &pairs,
         quote!(#pr::solve_planned(<Self as #pr::Model<#nq, #nv>>::elimination(), mass, forces)),
     );
-    let f_vals = (0..nv).map(|i| &outs[nv * nv + i]);
-    let q_vals = (0..nq).map(|i| &outs[nv * nv + nv + i]);
     let margin_of = |vals: Vec<&TokenStream>| -> TokenStream {
         // Smallest magnitude, with the sign of the product.
         if vals.is_empty() {
@@ -253,6 +251,13 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
         let sign = vals.iter().fold(quote!(1.0f64), |acc, v| quote!(#acc * f64::signum(#v)));
         quote!((#sign) * (#mag))
     };
+    let fused = if tape.op_count() <= INLINE_OPS {
+        fused_accelerations(eq, &tape, &pairs, &margin_of)
+    } else {
+        TokenStream::new()
+    };
+    let f_vals = (0..nv).map(|i| &outs[nv * nv + i]);
+    let q_vals = (0..nq).map(|i| &outs[nv * nv + nv + i]);
     let margin = margin_of((0..eq.margins.len()).map(|k| &outs[nv * nv + nv + nq + k]).collect());
     let mtape = crate::tape::compile(&m.pool, &eq.margins);
     let (mbody, mouts) = emit_tape(eq, &mtape);
@@ -321,6 +326,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
                 let rates = #pr::nalgebra::SVector::<f64, #nq>::from([#(#q_vals),*]);
                 #pr::Dynamics { mass, forces, rates, margin: #margin }
             }
+            #fused
             /// `M a = f` by the LDLᵀ factorization over `MASS_PATTERN`,
             /// written out at derivation time (`eom_symbolic::factor`).
             #[allow(unused_variables, unused_mut, clippy::all)]
@@ -347,6 +353,64 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
             ) -> #pr::Energy {
                 #ebody
                 #pr::Energy { kinetic: #ek, potential: #ep, dissipation: #ed }
+            }
+        }
+    }
+}
+
+/// A small model's `accelerations` (tapes up to [`INLINE_OPS`]
+/// operations) in one body: the tape up to M's last entry, the
+/// factorization of [`crate::factor::steps`], the rest of the tape (the
+/// forces, which the processor computes while the pivots' divisions are
+/// in flight), then the solves; M is never stored. The same arithmetic as
+/// `dynamics` then `solve_mass`, so the same values bit for bit. Measured
+/// (`cargo bench --bench rhs`, docs/speed.md "One body for the evaluation
+/// and the solve"): the n-link cart's evaluation and solve 112 → 96 ns
+/// (4 links), 275 → 234 ns (8), 1 456 → 1 174 ns (16). Larger models keep
+/// the trait's `dynamics` then `solve_mass`: a second copy of their
+/// evaluation doubles their build (the launcher's rebuild 8.7 → 18 s, for
+/// 2 601 → 2 480 ns).
+fn fused_accelerations(
+    eq: &Equations,
+    tape: &Tape,
+    pairs: &[(usize, usize)],
+    margin_of: &dyn Fn(Vec<&TokenStream>) -> TokenStream,
+) -> TokenStream {
+    let (nq, nv) = (eq.nq(), eq.nv());
+    let n = names(&eq.model.name);
+    let (pn, rn, un) = (&n.params, &n.rates, &n.inputs);
+    let pr = quote!(::eom::__private);
+    let (head, tail, aouts) = emit_tape_cut(eq, tape, nv * nv);
+    let steps = crate::factor::steps(nv, pairs, &|i, j| aouts[i * nv + j].clone(), &|i| aouts[nv * nv + i].clone());
+    let (afactor, asolve, aout) = (steps.factor, steps.solve, steps.out);
+    let (acheck, acond) = crate::factor::accepted(&aout);
+    let a_rates = (0..nq).map(|i| &aouts[nv * nv + nv + i]);
+    let a_margin = margin_of((0..eq.margins.len()).map(|k| &aouts[nv * nv + nv + nq + k]).collect());
+    quote! {
+        /// `der(q)` and `der(w) = M⁻¹ f` in one body: the evaluation,
+        /// with `solve_mass`'s factorization placed after M's last
+        /// entry and before the forces, and M never stored; the same
+        /// arithmetic as `dynamics` then `solve_mass`, bit for bit.
+        #[allow(unused_variables, unused_mut, clippy::all)]
+        #[inline]
+        fn accelerations(
+            t: f64,
+            q: &#pr::nalgebra::SVector<f64, #nq>,
+            w: &#pr::nalgebra::SVector<f64, #nv>,
+            p: &#pn,
+            r: &#rn,
+            u: &#un,
+        ) -> ::core::result::Result<(#pr::nalgebra::SVector<f64, #nq>, #pr::nalgebra::SVector<f64, #nv>), #pr::EvalError> {
+            #head
+            #afactor
+            #tail
+            #asolve
+            #pr::kinematic_check(#a_margin)?;
+            #acheck
+            if #acond {
+                ::core::result::Result::Ok((#pr::nalgebra::SVector::<f64, #nq>::from([#(#a_rates),*]), [#(#aout),*].into()))
+            } else {
+                #pr::accelerations_planned::<Self, #nq, #nv>(t, q, w, p, r, u)
             }
         }
     }
@@ -612,14 +676,28 @@ fn symbol_load(m: &crate::model::Model, s: SymId) -> TokenStream {
 /// [`Temps`]); returns the body and, per output, the expression (a
 /// temporary, a literal or a load).
 fn emit_tape(eq: &Equations, tape: &Tape) -> (TokenStream, Vec<TokenStream>) {
+    let (mut body, rest, outs) = emit_tape_cut(eq, tape, 0);
+    body.extend(rest);
+    (body, outs)
+}
+
+/// [`emit_tape`] in two parts: the operations up to the last one that the
+/// first `cut` outputs need (with the temporaries' declaration), and the
+/// rest.
+fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, TokenStream, Vec<TokenStream>) {
     let m = &eq.model;
     let tape = &pair_sin_cos(tape);
+    let last = tape.outputs[..cut].iter().max().map_or(0, |&i| i + 1);
     let mut val: Vec<TokenStream> = Vec::with_capacity(tape.ops.len());
     let count = tape.ops.iter().filter(|op| !matches!(op, Op::Const(_) | Op::Sym(_))).count();
     let mut temps = Temps::new(count, "tmp");
-    let mut body = temps.declare();
+    let mut first = temps.declare();
+    let mut body = TokenStream::new();
     let mut skip = false;
     for (i, op) in tape.ops.iter().enumerate() {
+        if i == last {
+            first.extend(std::mem::take(&mut body));
+        }
         if std::mem::take(&mut skip) {
             continue;
         }
@@ -746,8 +824,11 @@ fn emit_tape(eq: &Equations, tape: &Tape) -> (TokenStream, Vec<TokenStream>) {
         body.extend(stmt);
         val.push(value);
     }
+    if last >= tape.ops.len() {
+        first.extend(std::mem::take(&mut body));
+    }
     let outs = tape.outputs.iter().map(|&i| val[i].clone()).collect();
-    (body, outs)
+    (first, body, outs)
 }
 
 /// The tape reordered for one call of `eom_tape::trig::sin_cos` an angle:
@@ -983,6 +1064,26 @@ mod tests {
         let dynamics = function("models/launcher.eom", false, "dynamics");
         assert_eq!(dynamics.matches("sin_cos").count(), 12);
         assert!(!dynamics.contains("f64 :: sin") && !dynamics.contains("f64 :: cos"));
+    }
+
+    /// A small model's `accelerations` is one body: the first pivot after
+    /// M's entries and before the forces' last operation, M never stored,
+    /// the runtime's path only on failure. The launcher keeps the trait's
+    /// (no second copy of its evaluation).
+    #[test]
+    fn small_models_evaluate_and_solve_in_one_body() {
+        let acc = function("models/chain/cart4.eom", false, "accelerations");
+        let pivot = acc.find("let d0 : f64 =").unwrap_or_else(|| panic!("no first pivot: {acc}"));
+        let last_op = acc.rfind("let v").unwrap_or_else(|| panic!("no tape: {acc}"));
+        assert!(pivot < last_op, "the factorization after the whole tape");
+        // M's entries read where the tape computed them: the last one (the
+        // cart's 4 × 4 entry, m[3] l[3]²) is a temporary, not `mass [`
+        assert!(!acc.contains("mass") && !acc.contains("zeros"));
+        assert!(acc.contains("ok &=") && acc.contains("accelerations_planned"));
+        let file = format!("{}/../models/launcher.eom", env!("CARGO_MANIFEST_DIR"));
+        let src = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let eq = crate::equations::derive_text(&src).unwrap_or_else(|_| panic!("{file} derives"));
+        assert!(!generate(&eq, Options { linearize: false }).to_string().contains("fn accelerations ("));
     }
 
     #[test]

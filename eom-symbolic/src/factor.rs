@@ -68,30 +68,38 @@ fn minus_sum(first: TokenStream, products: Vec<TokenStream>) -> TokenStream {
     }
 }
 
-/// The body of `solve_mass(mass, forces)` for an `n × n` mass matrix whose
-/// lower-triangle structural non-zeros are `pairs` (`(row, column)`, row ≥
-/// column). `fallback` is the expression evaluated on failure (it sees
-/// `mass` and `forces`). The body reads `mass` and `forces` by index only.
-pub fn solve_body(n: usize, pairs: &[(usize, usize)], fallback: TokenStream) -> TokenStream {
+/// The factorization and solves of `M a = f` for an `n × n` mass matrix
+/// whose lower-triangle structural non-zeros are `pairs` (`(row, column)`,
+/// row ≥ column), reading M's entry `(row, column)` (row ≥ column) as
+/// `m_at(row, column)` and `f`'s entry `i` as `f_at(i)`.
+pub struct Steps {
+    /// Declares `ok` and the temporaries, then computes `D` and `L`: reads
+    /// M only.
+    pub factor: TokenStream,
+    /// The forward and back solves: reads `f` and the factor.
+    pub solve: TokenStream,
+    /// The solution's entries, in the velocities' order.
+    pub out: Vec<TokenStream>,
+}
+
+/// The factorization and solves (see [`Steps`] and the module
+/// documentation).
+pub fn steps(
+    n: usize,
+    pairs: &[(usize, usize)],
+    m_at: &dyn Fn(usize, usize) -> TokenStream,
+    f_at: &dyn Fn(usize) -> TokenStream,
+) -> Steps {
     let s = Pattern::new(n, pairs);
     let order = s.order();
-    // M's entry at permuted (i, k), read from its lower triangle
-    // (nalgebra's column-major storage: (r, c) at c n + r)
-    let entry = |i: usize, k: usize| {
-        let (a, b) = (order[i].max(order[k]), order[i].min(order[k]));
-        let at = b * n + a;
-        quote!(m[#at])
-    };
+    // M's entry at permuted (i, k), from its lower triangle
+    let entry = |i: usize, k: usize| m_at(order[i].max(order[k]), order[i].min(order[k]));
     let tiny = n as f64 * f64::EPSILON;
     let stored: usize = (0..n).map(|k| s.below(k).len()).sum();
     let count = 4 * n + 2 * stored;
     let temps = Temps::new(count, "fac");
-    let mut v = Vars { body: temps.declare(), temps, map: HashMap::new() };
-    let prologue = quote! {
-        let m = mass.as_slice();
-        let f = forces.as_slice();
-        let mut ok = true;
-    };
+    let declare = temps.declare();
+    let mut v = Vars { body: quote!(#declare let mut ok = true;), temps, map: HashMap::new() };
     let product = |v: &Vars, a: String, b: String| {
         let (a, b) = (v.get(&a), v.get(&b));
         quote!(#a * #b)
@@ -120,6 +128,7 @@ pub fn solve_body(n: usize, pairs: &[(usize, usize)], fallback: TokenStream) -> 
             v.def(format!("l{i}_{k}"), quote!(#c * #r));
         }
     }
+    let factor = std::mem::take(&mut v.body);
     // forward: y_i = f_order[i] − Σ_k L_ik y_k
     let mut rows: Vec<Vec<usize>> = vec![Vec::new(); n];
     for k in 0..n {
@@ -128,9 +137,9 @@ pub fn solve_body(n: usize, pairs: &[(usize, usize)], fallback: TokenStream) -> 
         }
     }
     for (i, cols) in rows.iter().enumerate() {
-        let fi = order[i];
+        let fi = f_at(order[i]);
         let terms = cols.iter().map(|&k| product(&v, format!("l{i}_{k}"), format!("y{k}"))).collect();
-        v.def(format!("y{i}"), minus_sum(quote!(f[#fi]), terms));
+        v.def(format!("y{i}"), minus_sum(fi, terms));
     }
     // back: x_k = y_k / D_k − Σ_i L_ik x_i
     for k in (0..n).rev() {
@@ -142,15 +151,40 @@ pub fn solve_body(n: usize, pairs: &[(usize, usize)], fallback: TokenStream) -> 
     for (k, &v) in order.iter().enumerate() {
         position[v] = k;
     }
-    let out: Vec<TokenStream> = (0..n).map(|u| v.get(&format!("x{}", position[u]))).collect();
-    let body = v.body;
+    let out = (0..n).map(|u| v.get(&format!("x{}", position[u]))).collect();
+    Steps { factor, solve: v.body, out }
+}
+
+/// `ok && check.is_finite()`, with `check` the sum of the solution's
+/// entries `out` (NaN and ±∞ anywhere reach it): the statements that
+/// define `check` and the condition.
+pub fn accepted(out: &[TokenStream]) -> (TokenStream, TokenStream) {
+    (quote! { let mut check: f64 = 0.0; #(check += #out;)* }, quote!(ok && check.is_finite()))
+}
+
+/// The body of `solve_mass(mass, forces)` for an `n × n` mass matrix whose
+/// lower-triangle structural non-zeros are `pairs` (`(row, column)`, row ≥
+/// column). `fallback` is the expression evaluated on failure (it sees
+/// `mass` and `forces`). The body reads `mass` and `forces` by index only
+/// (nalgebra's column-major storage: `(r, c)` at `c n + r`).
+pub fn solve_body(n: usize, pairs: &[(usize, usize)], fallback: TokenStream) -> TokenStream {
+    let Steps { factor, solve, out } = steps(
+        n,
+        pairs,
+        &|a, b| {
+            let at = b * n + a;
+            quote!(m[#at])
+        },
+        &|i| quote!(f[#i]),
+    );
+    let (check, cond) = accepted(&out);
     quote! {
-        #prologue
-        #body
-        // NaN and ±∞ anywhere in the solution reach this sum
-        let mut check: f64 = 0.0;
-        #(check += #out;)*
-        if ok && check.is_finite() {
+        let m = mass.as_slice();
+        let f = forces.as_slice();
+        #factor
+        #solve
+        #check
+        if #cond {
             ::core::result::Result::Ok([#(#out),*].into())
         } else {
             #fallback

@@ -205,7 +205,17 @@ pub fn compiled_matches_interpreter<M: eom::Model<NQ, NV>, const NQ: usize, cons
         // M agree to `tol`; the solutions to `tol` times M's condition
         // number, bounded here by 1e3 (the random parameters are within a
         // factor 4 of each other).
-        let generated = M::accelerations(pt.t, &q, &w, &p, &r, &u).map(|(_, a)| a);
+        let fused = M::accelerations(pt.t, &q, &w, &p, &r, &u);
+        // One body for the evaluation and the factorization: the same
+        // arithmetic as `dynamics`, the kinematic check and `solve_mass`,
+        // so the same bits and the same error.
+        let separate = eom::runtime::kinematic_check(d.margin)
+            .and_then(|()| M::solve_mass(&d.mass, &d.forces).map(|a| (d.rates, a)));
+        let bits = |x: &Result<(nalgebra::SVector<f64, NQ>, nalgebra::SVector<f64, NV>), eom::runtime::EvalError>| {
+            x.clone().map(|(qd, a)| (qd.map(f64::to_bits), a.map(f64::to_bits)))
+        };
+        assert_eq!(bits(&fused), bits(&separate), "{file}: accelerations against dynamics and solve_mass");
+        let generated = fused.map(|(_, a)| a);
         match eom::runtime::solve_spd(ev.mass.clone(), &ev.forces) {
             Ok(dense) => {
                 let a = generated.unwrap_or_else(|e| panic!("{file}: {e}"));
