@@ -219,6 +219,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
     let (body, outs) = emit_tape(eq, &tape);
     let inline = if tape.op_count() <= INLINE_OPS { quote!(#[inline]) } else { quote!() };
     let pr = quote!(::eom::__private);
+    let args = point_args(eq);
     let mut m_sets = Vec::new();
     for i in 0..nv {
         for j in 0..nv {
@@ -311,14 +312,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
             }
             #[allow(unused_variables, clippy::all)]
             #inline
-            fn dynamics(
-                t: f64,
-                q: &#pr::nalgebra::SVector<f64, #nq>,
-                w: &#pr::nalgebra::SVector<f64, #nv>,
-                p: &#pn,
-                r: &#rn,
-                u: &#un,
-            ) -> #pr::Dynamics<#nq, #nv> {
+            fn dynamics(#args) -> #pr::Dynamics<#nq, #nv> {
                 #body
                 let mut mass = #pr::nalgebra::SMatrix::<f64, #nv, #nv>::zeros();
                 #(#m_sets)*
@@ -343,14 +337,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
                 #margin_only
             }
             #[allow(unused_variables, clippy::all)]
-            fn energy(
-                t: f64,
-                q: &#pr::nalgebra::SVector<f64, #nq>,
-                w: &#pr::nalgebra::SVector<f64, #nv>,
-                p: &#pn,
-                r: &#rn,
-                u: &#un,
-            ) -> #pr::Energy {
+            fn energy(#args) -> #pr::Energy {
                 #ebody
                 #pr::Energy { kinetic: #ek, potential: #ep, dissipation: #ed }
             }
@@ -377,9 +364,8 @@ fn fused_accelerations(
     margin_of: &dyn Fn(Vec<&TokenStream>) -> TokenStream,
 ) -> TokenStream {
     let (nq, nv) = (eq.nq(), eq.nv());
-    let n = names(&eq.model.name);
-    let (pn, rn, un) = (&n.params, &n.rates, &n.inputs);
     let pr = quote!(::eom::__private);
+    let args = point_args(eq);
     let (head, tail, aouts) = emit_tape_cut(eq, tape, nv * nv);
     let steps = crate::factor::steps(nv, pairs, &|i, j| aouts[i * nv + j].clone(), &|i| aouts[nv * nv + i].clone());
     let (afactor, asolve, aout) = (steps.factor, steps.solve, steps.out);
@@ -393,14 +379,7 @@ fn fused_accelerations(
         /// arithmetic as `dynamics` then `solve_mass`, bit for bit.
         #[allow(unused_variables, unused_mut, clippy::all)]
         #[inline]
-        fn accelerations(
-            t: f64,
-            q: &#pr::nalgebra::SVector<f64, #nq>,
-            w: &#pr::nalgebra::SVector<f64, #nv>,
-            p: &#pn,
-            r: &#rn,
-            u: &#un,
-        ) -> ::core::result::Result<(#pr::nalgebra::SVector<f64, #nq>, #pr::nalgebra::SVector<f64, #nv>), #pr::EvalError> {
+        fn accelerations(#args) -> ::core::result::Result<(#pr::nalgebra::SVector<f64, #nq>, #pr::nalgebra::SVector<f64, #nv>), #pr::EvalError> {
             #head
             #afactor
             #tail
@@ -413,6 +392,24 @@ fn fused_accelerations(
                 #pr::accelerations_planned::<Self, #nq, #nv>(t, q, w, p, r, u)
             }
         }
+    }
+}
+
+/// The evaluation point, as every generated function of the model takes
+/// it: `t: f64, q, w, p, r, u` (time, coordinates, velocities, parameters,
+/// their rates, inputs).
+fn point_args(eq: &Equations) -> TokenStream {
+    let (nq, nv) = (eq.nq(), eq.nv());
+    let n = names(&eq.model.name);
+    let (pn, rn, un) = (&n.params, &n.rates, &n.inputs);
+    let pr = quote!(::eom::__private);
+    quote! {
+        t: f64,
+        q: &#pr::nalgebra::SVector<f64, #nq>,
+        w: &#pr::nalgebra::SVector<f64, #nv>,
+        p: &#pn,
+        r: &#rn,
+        u: &#un
     }
 }
 
@@ -435,17 +432,9 @@ fn linearize_fn(eq: &Equations) -> TokenStream {
     let jac = crate::linearize::jacobians(&mut eq);
     let (nq, nv, n, nu) = (eq.nq(), eq.nv(), jac.n, jac.nu);
     let n_names = names(&eq.model.name);
-    let (pn, rn, un, mn) = (&n_names.params, &n_names.rates, &n_names.inputs, &n_names.model);
+    let mn = &n_names.model;
     let pr = quote!(::eom::__private);
-    // the evaluation point, as every generated function takes it
-    let args = quote! {
-        t: f64,
-        q: &#pr::nalgebra::SVector<f64, #nq>,
-        w: &#pr::nalgebra::SVector<f64, #nv>,
-        p: &#pn,
-        r: &#rn,
-        u: &#un
-    };
+    let args = point_args(&eq);
     let terms_args = quote!(#args, a: &#pr::nalgebra::SVector<f64, #nv>);
     let outputs = jac.outputs();
     let tape = crate::tape::compile(&eq.model.pool, &outputs);
