@@ -155,11 +155,14 @@ pub fn steps(
     Steps { factor, solve: v.body, out }
 }
 
-/// `ok && check.is_finite()`, with `check` the sum of the solution's
-/// entries `out` (NaN and ±∞ anywhere reach it): the statements that
-/// define `check` and the condition.
+/// `ok && check`, with `check` whether every entry of the solution `out`
+/// is finite: the statements that define `check` and the condition. Each
+/// entry is tested on its own (a sum of them, as before, was a chain of
+/// additions after the last one, and the 4-link cart's accelerations took
+/// 94 ns instead of 86: docs/speed.md "One body for the evaluation and
+/// the solve").
 pub fn accepted(out: &[TokenStream]) -> (TokenStream, TokenStream) {
-    (quote! { let mut check: f64 = 0.0; #(check += #out;)* }, quote!(ok && check.is_finite()))
+    (quote! { let mut check = true; #(check &= f64::is_finite(#out);)* }, quote!(ok && check))
 }
 
 /// The body of `solve_mass(mass, forces)` for an `n × n` mass matrix whose
