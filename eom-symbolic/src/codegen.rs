@@ -352,8 +352,8 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
 /// in flight), then the solves; M is never stored. The same arithmetic as
 /// `dynamics` then `solve_mass`, so the same values bit for bit. Measured
 /// (`cargo bench --bench rhs`, docs/speed.md "One body for the evaluation
-/// and the solve"): the n-link cart's evaluation and solve 112 → 96 ns
-/// (4 links), 275 → 234 ns (8), 1 456 → 1 174 ns (16). Larger models keep
+/// and the solve"): the n-link cart's evaluation and solve 109 → 94 ns
+/// (4 links), 264 → 235 ns (8), 1 461 → 1 205 ns (16). Larger models keep
 /// the trait's `dynamics` then `solve_mass`: a second copy of their
 /// evaluation doubles their build (the launcher's rebuild 8.7 → 18 s, for
 /// 2 601 → 2 480 ns).
