@@ -3,7 +3,7 @@
 //! through the same derivation as the macro, so both agree.
 
 use crate::state::{Point, nest, velocity_table};
-use eom_runtime::{Energy, EvalError, SINGULARITY_MARGIN, System, groups_drifted, normalize_groups, solve_spd, taylor};
+use eom_runtime::{Energy, EvalError, System, groups_drifted, kinematic_check, normalize_groups, solve_spd, taylor};
 use eom_symbolic::equations::{Equations, split_outputs};
 use eom_symbolic::error::Errors;
 use eom_symbolic::expr::SymId;
@@ -64,9 +64,7 @@ impl Interpreter {
     /// The `eom eval` output for a point (see the model-language spec).
     pub fn eval_json(&self, point: &Point) -> Result<Value, EvalError> {
         let ev = self.evaluate(&point.values);
-        if ev.margin.is_nan() || ev.margin.abs() < SINGULARITY_MARGIN {
-            return Err(EvalError::KinematicSingularity { margin: ev.margin });
-        }
+        kinematic_check(ev.margin)?;
         let acc = solve_spd(ev.mass.clone(), &ev.forces)?;
         let m = &self.eq.model;
         let mut rates = serde_json::Map::new();
@@ -228,9 +226,7 @@ impl System for InterpSystem<'_> {
     }
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
         let ev = self.interp.evaluate(&self.values(t, x));
-        if ev.margin.is_nan() || ev.margin.abs() < SINGULARITY_MARGIN {
-            return Err(EvalError::KinematicSingularity { margin: ev.margin });
-        }
+        kinematic_check(ev.margin)?;
         let a = solve_spd(ev.mass, &ev.forces)?;
         let nq = self.coords.len();
         dx[..nq].copy_from_slice(ev.rates.as_slice());

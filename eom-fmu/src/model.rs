@@ -8,7 +8,7 @@
 //! so a drift of the importer's integrator never reaches the equations.
 
 use crate::description::{DESCRIPTION_FILE, Description, TAPE_FILE};
-use eom_runtime::{EvalError, SINGULARITY_MARGIN, System, normalize_groups, solve_spd};
+use eom_runtime::{EvalError, System, kinematic_check, normalize_groups, solve_spd};
 use eom_symbolic::equations::{Values, split_outputs};
 use eom_symbolic::tape::{Program, Tape};
 use nalgebra::{DMatrix, DVector};
@@ -153,9 +153,7 @@ impl TapeModel {
     pub fn evaluate(&self, syms: &[f64], dx: &mut [f64]) -> Result<[f64; 4], EvalError> {
         let (nq, nv) = (self.nq(), self.nv());
         self.with_values(syms, |v| {
-            if v.margin.is_nan() || v.margin.abs() < SINGULARITY_MARGIN {
-                return Err(EvalError::KinematicSingularity { margin: v.margin });
-            }
+            kinematic_check(v.margin)?;
             let a = solve_spd(DMatrix::from_row_slice(nv, nv, v.mass), &DVector::from_column_slice(v.forces))?;
             dx[..nq].copy_from_slice(v.rates);
             dx[nq..].copy_from_slice(a.as_slice());

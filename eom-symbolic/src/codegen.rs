@@ -216,7 +216,10 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
         v.extend(&eq.margins);
         v
     });
-    let (body, outs) = emit_tape(eq, &tape);
+    // the evaluation's statements, cut after M's last entry for the fused
+    // `accelerations` (one pass for both functions)
+    let (head, tail, outs) = emit_tape_cut(eq, &tape, nv * nv);
+    let body = quote!(#head #tail);
     let inline = if tape.op_count() <= INLINE_OPS { quote!(#[inline]) } else { quote!() };
     let pr = quote!(::eom::__private);
     let args = point_args(eq);
@@ -253,7 +256,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
         quote!((#sign) * (#mag))
     };
     let fused = if tape.op_count() <= INLINE_OPS {
-        fused_accelerations(eq, &tape, &pairs, &margin_of)
+        fused_accelerations(eq, (&head, &tail, &outs), &pairs, &margin_of)
     } else {
         TokenStream::new()
     };
@@ -359,14 +362,13 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
 /// 2 601 → 2 480 ns).
 fn fused_accelerations(
     eq: &Equations,
-    tape: &Tape,
+    (head, tail, aouts): (&TokenStream, &TokenStream, &[TokenStream]),
     pairs: &[(usize, usize)],
     margin_of: &dyn Fn(Vec<&TokenStream>) -> TokenStream,
 ) -> TokenStream {
     let (nq, nv) = (eq.nq(), eq.nv());
     let pr = quote!(::eom::__private);
     let args = point_args(eq);
-    let (head, tail, aouts) = emit_tape_cut(eq, tape, nv * nv);
     let steps = crate::factor::steps(nv, pairs, &|i, j| aouts[i * nv + j].clone(), &|i| aouts[nv * nv + i].clone());
     let (afactor, asolve, aout) = (steps.factor, steps.solve, steps.out);
     let (acheck, acond) = crate::factor::accepted(&aout);

@@ -4,7 +4,7 @@
 use super::dopri5::Next;
 use super::ode::Ode;
 use crate::error::{EvalError, SimErrorKind};
-use crate::model::SINGULARITY_MARGIN;
+use crate::model::kinematic_check;
 use crate::system::System;
 use differential_equations::prelude::*;
 use nalgebra::DVector;
@@ -119,7 +119,7 @@ impl Sampler<'_, '_> {
                 let crossed = self
                     .margin
                     .is_some_and(|prev: f64| prev.is_finite() && m.is_finite() && prev.signum() != m.signum());
-                if m.is_nan() || m.abs() < SINGULARITY_MARGIN || crossed {
+                if kinematic_check(m).is_err() || crossed {
                     // Where it crossed, by linear interpolation of the measure.
                     let (t, y) = match self.margin {
                         Some(prev) if crossed => {
