@@ -685,11 +685,38 @@ fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, Token
     let mut first = temps.declare();
     let mut body = TokenStream::new();
     let mut skip = false;
+    // the leading pairs in batches of two to TRIG_BATCH, each emitted at
+    // its first pair; a batch's other operations are skipped
+    let batches: Vec<Vec<usize>> =
+        leading_pairs(tape).chunks(TRIG_BATCH).filter(|b| b.len() >= 2).map(<[usize]>::to_vec).collect();
+    let batched = |i: usize| batches.iter().any(|b| i > b[0] && i < b[b.len() - 1] + 2);
     for (i, op) in tape.ops.iter().enumerate() {
         if i == last {
             first.extend(std::mem::take(&mut body));
         }
-        if std::mem::take(&mut skip) {
+        if std::mem::take(&mut skip) || batched(i) {
+            continue;
+        }
+        if let Some(batch) = batches.iter().find(|b| b[0] == i) {
+            // one call of eom_tape::trig::sin_cos_array for the batch's
+            // angles (coordinates, mostly)
+            let k = batch.len();
+            let args = batch.iter().map(|&j| match tape.ops[j] {
+                Op::Fn(_, a) => val[a].clone(),
+                _ => quote!(0.0),
+            });
+            body.extend(
+                quote!(let (trig_s, trig_c): ([f64; #k], [f64; #k]) = ::eom::__private::sin_cos_array([#(#args),*]);),
+            );
+            for (n, &j) in batch.iter().enumerate() {
+                let (v, w) = (format_ident!("v{}", j), format_ident!("v{}", j + 1));
+                let (stmt, [sv, cv]) = temps.bind_pair([&v, &w], quote!((trig_s[#n], trig_c[#n])));
+                body.extend(stmt);
+                let sine_first = matches!(tape.ops[j], Op::Fn(Func::Sin, _));
+                let (a, b) = if sine_first { (sv, cv) } else { (cv, sv) };
+                val.push(a);
+                val.push(b);
+            }
             continue;
         }
         let v = format_ident!("v{}", i);
@@ -820,6 +847,31 @@ fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, Token
     }
     let outs = tape.outputs.iter().map(|&i| val[i].clone()).collect();
     (first, body, outs)
+}
+
+/// The most angles of one `sin_cos_array` call. Measured with batches of
+/// 2, 4, 8 and 16 (a scratch timing loop of the n-link carts'
+/// `accelerations`, the binaries alternated, docs/speed.md "Sines and
+/// cosines four angles at a time"): 4 was as fast as the best on each
+/// cart, where 16 made the 16-link cart slower than one call an angle.
+const TRIG_BATCH: usize = 4;
+
+/// The positions of the sine–cosine pairs of a symbol (`(Sin x, Cos x)`
+/// or `(Cos x, Sin x)` at `i, i + 1`) that follow the tape's loads and
+/// constants, one after the other: where [`pair_sin_cos`] puts them.
+fn leading_pairs(tape: &Tape) -> Vec<usize> {
+    let ops = &tape.ops;
+    let mut i = ops.iter().position(|op| !matches!(op, Op::Const(_) | Op::Sym(_))).unwrap_or(ops.len());
+    let mut out = Vec::new();
+    while let (Some(Op::Fn(f, a)), Some(Op::Fn(g, b))) = (ops.get(i), ops.get(i + 1)) {
+        let pair = matches!((f, g), (Func::Sin, Func::Cos) | (Func::Cos, Func::Sin));
+        if !(pair && a == b && matches!(ops[*a], Op::Sym(_))) {
+            break;
+        }
+        out.push(i);
+        i += 2;
+    }
+    out
 }
 
 /// The tape reordered for one call of `eom_tape::trig::sin_cos` an angle:
@@ -1048,13 +1100,46 @@ mod tests {
         );
     }
 
-    /// The launcher's evaluation calls `sin_cos` once for each of its 12
-    /// slosh angles and nothing else trigonometric.
+    /// The launcher's evaluation takes the sines and cosines of its 12
+    /// slosh angles in three calls of `sin_cos_array`, four angles each,
+    /// and nothing else trigonometric; each angle's two values are read
+    /// from its lane.
     #[test]
-    fn the_launcher_calls_sin_cos_once_an_angle() {
+    fn the_launcher_calls_sin_cos_array_for_its_angles() {
         let dynamics = function("models/launcher.eom", false, "dynamics");
-        assert_eq!(dynamics.matches("sin_cos").count(), 12);
+        assert_eq!(dynamics.matches("sin_cos_array (").count(), 3);
+        assert_eq!(dynamics.matches("[f64 ; 4usize]").count(), 6);
+        assert_eq!(dynamics.matches("sin_cos").count(), 3);
+        for n in 0..4 {
+            assert_eq!(dynamics.matches(&format!("(trig_s [{n}usize] , trig_c [{n}usize])")).count(), 3);
+        }
         assert!(!dynamics.contains("f64 :: sin") && !dynamics.contains("f64 :: cos"));
+    }
+
+    /// The leading pairs are the launcher's 12 slosh angles, one pair an
+    /// angle, each of a symbol; a model with one angle keeps the scalar
+    /// `sin_cos` (a batch is two angles or more).
+    #[test]
+    fn leading_pairs_are_the_symbols_sines_and_cosines() {
+        let file = format!("{}/../models/launcher.eom", env!("CARGO_MANIFEST_DIR"));
+        let src = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let eq = crate::equations::derive_text(&src).unwrap_or_else(|_| panic!("{file} derives"));
+        let tape = pair_sin_cos(&crate::tape::compile(&eq.model.pool, &eq.mass));
+        let lead = leading_pairs(&tape);
+        assert_eq!(lead.len(), 12);
+        let mut angles: Vec<usize> = lead
+            .iter()
+            .map(|&i| match (&tape.ops[i], &tape.ops[i + 1]) {
+                (Op::Fn(_, a), Op::Fn(_, b)) if a == b => *a,
+                other => panic!("not a pair at {i}: {other:?}"),
+            })
+            .collect();
+        angles.sort_unstable();
+        angles.dedup();
+        assert_eq!(angles.len(), 12, "one pair an angle");
+        assert!(angles.iter().all(|&a| matches!(tape.ops[a], Op::Sym(_))));
+        let cart = function("models/examples/cart_pole.eom", false, "dynamics");
+        assert!(!cart.contains("sin_cos_array") && cart.matches("sin_cos").count() <= 1, "{cart}");
     }
 
     /// A small model's `accelerations` is one body: the first pivot after

@@ -51,16 +51,17 @@ const C: [f64; 6] = [
 /// (and for NaN and infinities, which it maps to NaN).
 #[inline]
 pub fn sin(x: f64) -> f64 {
-    if x.abs() < TINY {
-        // sin x = x to rounding, and the sign of zero kept
-        x
-    } else if x.abs() <= PI_4 {
-        let z = x * x;
-        let r = S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])));
-        x + z * x * (S[0] + z * r)
-    } else {
-        platform_sin(x)
-    }
+    if x.abs() <= PI_4 { sin_kernel(x) } else { platform_sin(x) }
+}
+
+/// [`sin`] on the kernel's interval `|x| ≤ π/4`.
+#[inline(always)]
+fn sin_kernel(x: f64) -> f64 {
+    let z = x * x;
+    let r = S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])));
+    let p = x + z * x * (S[0] + z * r);
+    // below 2⁻²⁷, sin x = x to rounding, and the sign of zero kept
+    if x.abs() < TINY { x } else { p }
 }
 
 /// `f64::sin`, out of line: a call on the rare path keeps the inlined
@@ -85,15 +86,17 @@ fn platform_cos(x: f64) -> f64 {
 /// bit where `x²/2` is not small (fdlibm's `k_cos.c`).
 #[inline]
 pub fn cos(x: f64) -> f64 {
-    if x.abs() <= PI_4 {
-        let z = x * x;
-        let r = z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
-        let hz = 0.5 * z;
-        let w = 1.0 - hz;
-        w + (((1.0 - w) - hz) + z * r)
-    } else {
-        platform_cos(x)
-    }
+    if x.abs() <= PI_4 { cos_kernel(x) } else { platform_cos(x) }
+}
+
+/// [`cos`] on the kernel's interval `|x| ≤ π/4`.
+#[inline(always)]
+fn cos_kernel(x: f64) -> f64 {
+    let z = x * x;
+    let r = z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    w + (((1.0 - w) - hz) + z * r)
 }
 
 /// `(sin x, cos x)`, the values of [`sin`] and [`cos`], in one call that
@@ -102,6 +105,34 @@ pub fn cos(x: f64) -> f64 {
 #[inline(never)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     (sin(x), cos(x))
+}
+
+/// The sines and the cosines of `K` angles, the values of [`sin`] and
+/// [`cos`] bit for bit: when every angle is on the kernel's interval the
+/// lanes' polynomials are evaluated side by side, which the compiler packs
+/// two lanes an instruction (each lane's operations are the scalar
+/// kernel's, in the same order; no fused multiply-add, no reassociation);
+/// otherwise angle by angle. What a generated function calls, inlined, for
+/// the angles that are coordinates, a few at a time (`K` calls of
+/// [`sin_cos`] before, each with the spills of a call; out of line, the
+/// arrays went through memory and the 8-link cart's accelerations took
+/// 210 to 260 ns from one build to another, docs/speed.md).
+#[inline(always)]
+pub fn sin_cos_array<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
+    let (mut s, mut c) = ([0.0; K], [0.0; K]);
+    if x.iter().all(|v| v.abs() <= PI_4) {
+        for (s, &x) in s.iter_mut().zip(&x) {
+            *s = sin_kernel(x);
+        }
+        for (c, &x) in c.iter_mut().zip(&x) {
+            *c = cos_kernel(x);
+        }
+    } else {
+        for ((s, c), &x) in s.iter_mut().zip(c.iter_mut()).zip(&x) {
+            (*s, *c) = (sin(x), cos(x));
+        }
+    }
+    (s, c)
 }
 
 #[cfg(test)]
@@ -142,6 +173,9 @@ mod tests {
     fn not_finite_arguments_give_nan() {
         for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             assert!(sin(x).is_nan() && cos(x).is_nan(), "{x}");
+            let (s, c) = sin_cos_array([0.1, x, -0.2]);
+            assert!(s[1].is_nan() && c[1].is_nan(), "{x}");
+            assert_eq!((s[0], c[2]), (sin(0.1), cos(-0.2)));
         }
     }
 
@@ -170,6 +204,29 @@ mod tests {
         fn sin_cos_is_the_pair(x in -10.0f64..10.0) {
             let (s, c) = sin_cos(x);
             prop_assert_eq!((s.to_bits(), c.to_bits()), (sin(x).to_bits(), cos(x).to_bits()));
+        }
+
+        /// `sin_cos_array` is `sin` and `cos` lane by lane, bit for bit:
+        /// every lane on the kernel's interval (small angles, zeros of
+        /// both signs, angles near π/4), and lanes beyond it mixed in.
+        #[test]
+        fn sin_cos_array_is_the_lanes(
+            x in prop::array::uniform5(prop_oneof![
+                -PI_4..=PI_4,
+                (-20.0f64..0.0).prop_map(|e| 10f64.powf(e)),
+                Just(0.0),
+                Just(-0.0),
+                Just(PI_4),
+                -10.0f64..10.0,
+            ])
+        ) {
+            let bits = |v: [f64; 5]| v.map(f64::to_bits);
+            let (s, c) = sin_cos_array(x);
+            prop_assert_eq!(bits(s), bits(x.map(sin)));
+            prop_assert_eq!(bits(c), bits(x.map(cos)));
+            let (s2, c2) = sin_cos_array([x[0], x[1]]);
+            prop_assert_eq!((s2[1].to_bits(), c2[1].to_bits()), (sin(x[1]).to_bits(), cos(x[1]).to_bits()));
+            prop_assert_eq!((s2[0].to_bits(), c2[0].to_bits()), (sin(x[0]).to_bits(), cos(x[0]).to_bits()));
         }
 
         /// Beyond the kernel the platform's values, bit for bit.
