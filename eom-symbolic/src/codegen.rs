@@ -685,10 +685,13 @@ fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, Token
     let mut first = temps.declare();
     let mut body = TokenStream::new();
     let mut skip = false;
-    // the leading pairs in batches of two to TRIG_BATCH, each emitted at
-    // its first pair; a batch's other operations are skipped
-    let batches: Vec<Vec<usize>> =
-        leading_pairs(tape).chunks(TRIG_BATCH).filter(|b| b.len() >= 2).map(<[usize]>::to_vec).collect();
+    // a small tape's leading pairs in batches of two to TRIG_BATCH, each
+    // emitted at its first pair; a batch's other operations are skipped
+    let batches: Vec<Vec<usize>> = if tape.op_count() <= INLINE_OPS {
+        leading_pairs(tape).chunks(TRIG_BATCH).filter(|b| b.len() >= 2).map(<[usize]>::to_vec).collect()
+    } else {
+        Vec::new()
+    };
     let batched = |i: usize| batches.iter().any(|b| i > b[0] && i < b[b.len() - 1] + 2);
     for (i, op) in tape.ops.iter().enumerate() {
         if i == last {
@@ -854,6 +857,9 @@ fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, Token
 /// `accelerations`, the binaries alternated, docs/speed.md "Sines and
 /// cosines four angles at a time"): 4 was as fast as the best on each
 /// cart, where 16 made the 16-link cart slower than one call an angle.
+/// Tapes over [`INLINE_OPS`] operations keep one `sin_cos` call an angle:
+/// batched, the launcher's evaluation took 2 348 ns instead of 2 115 (the
+/// smallest of six criterion runs each, alternated).
 const TRIG_BATCH: usize = 4;
 
 /// The positions of the sine–cosine pairs of a symbol (`(Sin x, Cos x)`
@@ -1100,18 +1106,29 @@ mod tests {
         );
     }
 
-    /// The launcher's evaluation takes the sines and cosines of its 12
-    /// slosh angles in three calls of `sin_cos_array`, four angles each,
-    /// and nothing else trigonometric; each angle's two values are read
-    /// from its lane.
+    /// The launcher's evaluation calls `sin_cos` once for each of its 12
+    /// slosh angles and nothing else trigonometric (a large tape: no
+    /// batches).
     #[test]
-    fn the_launcher_calls_sin_cos_array_for_its_angles() {
+    fn the_launcher_calls_sin_cos_once_an_angle() {
         let dynamics = function("models/launcher.eom", false, "dynamics");
-        assert_eq!(dynamics.matches("sin_cos_array (").count(), 3);
-        assert_eq!(dynamics.matches("[f64 ; 4usize]").count(), 6);
-        assert_eq!(dynamics.matches("sin_cos").count(), 3);
+        assert_eq!(dynamics.matches("sin_cos").count(), 12);
+        assert!(!dynamics.contains("sin_cos_array"));
+        assert!(!dynamics.contains("f64 :: sin") && !dynamics.contains("f64 :: cos"));
+    }
+
+    /// The 16-link cart's evaluation takes the sines and cosines of its 16
+    /// link angles in four calls of `sin_cos_array`, four angles each, and
+    /// nothing else trigonometric; each angle's two values are read from
+    /// its lane.
+    #[test]
+    fn a_small_model_takes_its_angles_four_at_a_time() {
+        let dynamics = function("models/chain/cart16.eom", false, "dynamics");
+        assert_eq!(dynamics.matches("sin_cos_array (").count(), 4);
+        assert_eq!(dynamics.matches("[f64 ; 4usize]").count(), 8);
+        assert_eq!(dynamics.matches("sin_cos").count(), 4);
         for n in 0..4 {
-            assert_eq!(dynamics.matches(&format!("(trig_s [{n}usize] , trig_c [{n}usize])")).count(), 3);
+            assert_eq!(dynamics.matches(&format!("(trig_s [{n}usize] , trig_c [{n}usize])")).count(), 4);
         }
         assert!(!dynamics.contains("f64 :: sin") && !dynamics.contains("f64 :: cos"));
     }
