@@ -880,7 +880,9 @@ fn leading_pairs(tape: &Tape) -> Vec<usize> {
     out
 }
 
-/// The tape reordered for one call of `eom_tape::trig::sin_cos` an angle:
+/// The tape reordered for one call of `eom_tape::trig::sin_cos` an angle
+/// (in a small tape, those of the leading symbols four angles a call,
+/// [`leading_pairs`], [`TRIG_BATCH`]):
 /// the sine and the cosine of a symbol (a coordinate, mostly) first, in
 /// pairs, where no other value is live across the calls; the sine and
 /// cosine of a computed argument together where the first of them was.
