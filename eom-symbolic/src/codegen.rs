@@ -685,41 +685,35 @@ fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, Token
     let mut first = temps.declare();
     let mut body = TokenStream::new();
     let mut skip = false;
-    // a small tape's leading pairs in batches of two to TRIG_BATCH, each
-    // emitted at its first pair; a batch's other operations are skipped
-    let batches: Vec<Vec<usize>> = if tape.op_count() <= INLINE_OPS {
-        leading_pairs(tape).chunks(TRIG_BATCH).filter(|b| b.len() >= 2).map(<[usize]>::to_vec).collect()
-    } else {
-        Vec::new()
-    };
-    let batched = |i: usize| batches.iter().any(|b| i > b[0] && i < b[b.len() - 1] + 2);
+    // a small tape's leading pairs in batches of two to TRIG_BATCH, all
+    // emitted at the first pair; the ops they cover are skipped
+    let lead = if tape.op_count() <= INLINE_OPS { leading_pairs(tape) } else { Vec::new() };
+    let batches: Vec<&[(usize, usize)]> = lead.chunks(TRIG_BATCH).filter(|b| b.len() >= 2).collect();
+    let batched: usize = batches.iter().map(|b| b.len()).sum();
+    let covered = lead.first().map_or(0..0, |&(i, _)| i..i + 2 * batched);
     for (i, op) in tape.ops.iter().enumerate() {
         if i == last {
             first.extend(std::mem::take(&mut body));
         }
-        if std::mem::take(&mut skip) || batched(i) {
-            continue;
-        }
-        if let Some(batch) = batches.iter().find(|b| b[0] == i) {
-            // one call of eom_tape::trig::sin_cos_array for the batch's
-            // angles (coordinates, mostly)
-            let k = batch.len();
-            let args = batch.iter().map(|&j| match tape.ops[j] {
-                Op::Fn(_, a) => val[a].clone(),
-                _ => quote!(0.0),
-            });
-            body.extend(
-                quote!(let (trig_s, trig_c): ([f64; #k], [f64; #k]) = ::eom::__private::sin_cos_array([#(#args),*]);),
-            );
-            for (n, &j) in batch.iter().enumerate() {
-                let (v, w) = (format_ident!("v{}", j), format_ident!("v{}", j + 1));
-                let (stmt, [sv, cv]) = temps.bind_pair([&v, &w], quote!((trig_s[#n], trig_c[#n])));
-                body.extend(stmt);
-                let sine_first = matches!(tape.ops[j], Op::Fn(Func::Sin, _));
-                let (a, b) = if sine_first { (sv, cv) } else { (cv, sv) };
-                val.push(a);
-                val.push(b);
+        if i == covered.start && !covered.is_empty() {
+            for batch in &batches {
+                // one call of eom_tape::trig::sin_cos_array for the
+                // batch's angles (coordinates, mostly)
+                let k = batch.len();
+                let args = batch.iter().map(|&(_, a)| &val[a]);
+                body.extend(quote!(let (trig_s, trig_c): ([f64; #k], [f64; #k]) = ::eom::__private::sin_cos_array([#(#args),*]);));
+                for (n, &(j, _)) in batch.iter().enumerate() {
+                    let (v, w) = (format_ident!("v{}", j), format_ident!("v{}", j + 1));
+                    let (stmt, [sv, cv]) = temps.bind_pair([&v, &w], quote!((trig_s[#n], trig_c[#n])));
+                    body.extend(stmt);
+                    let sine_first = matches!(tape.ops[j], Op::Fn(Func::Sin, _));
+                    let (a, b) = if sine_first { (sv, cv) } else { (cv, sv) };
+                    val.push(a);
+                    val.push(b);
+                }
             }
+        }
+        if std::mem::take(&mut skip) || covered.contains(&i) {
             continue;
         }
         let v = format_ident!("v{}", i);
@@ -862,10 +856,11 @@ fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, Token
 /// smallest of six criterion runs each, alternated).
 const TRIG_BATCH: usize = 4;
 
-/// The positions of the sine–cosine pairs of a symbol (`(Sin x, Cos x)`
-/// or `(Cos x, Sin x)` at `i, i + 1`) that follow the tape's loads and
-/// constants, one after the other: where [`pair_sin_cos`] puts them.
-fn leading_pairs(tape: &Tape) -> Vec<usize> {
+/// The sine–cosine pairs of a symbol (`(Sin x, Cos x)` or `(Cos x, Sin
+/// x)` at `i, i + 1`) that follow the tape's loads and constants, one after
+/// the other, where [`pair_sin_cos`] puts them: each as its position `i`
+/// and the slot of its argument `x`.
+fn leading_pairs(tape: &Tape) -> Vec<(usize, usize)> {
     let ops = &tape.ops;
     let mut i = ops.iter().position(|op| !matches!(op, Op::Const(_) | Op::Sym(_))).unwrap_or(ops.len());
     let mut out = Vec::new();
@@ -874,7 +869,7 @@ fn leading_pairs(tape: &Tape) -> Vec<usize> {
         if !(pair && a == b && matches!(ops[*a], Op::Sym(_))) {
             break;
         }
-        out.push(i);
+        out.push((i, *a));
         i += 2;
     }
     out
@@ -1148,9 +1143,9 @@ mod tests {
         assert_eq!(lead.len(), 12);
         let mut angles: Vec<usize> = lead
             .iter()
-            .map(|&i| match (&tape.ops[i], &tape.ops[i + 1]) {
-                (Op::Fn(_, a), Op::Fn(_, b)) if a == b => *a,
-                other => panic!("not a pair at {i}: {other:?}"),
+            .map(|&(i, x)| match (&tape.ops[i], &tape.ops[i + 1]) {
+                (Op::Fn(_, a), Op::Fn(_, b)) if *a == x && *b == x => x,
+                other => panic!("not a pair of slot {x} at {i}: {other:?}"),
             })
             .collect();
         angles.sort_unstable();
