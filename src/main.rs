@@ -255,6 +255,11 @@ fn remove_temporaries_on_signals() {
 }
 
 fn main() -> ExitCode {
+    // before anything that could execute an instruction this processor lacks
+    if let Err(msg) = eom_runtime::cpu::check() {
+        eprintln!("{msg}");
+        return ExitCode::from(1);
+    }
     remove_temporaries_on_signals();
     let cli = Cli::parse();
     match run(cli.command) {

@@ -158,6 +158,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
         std::ptr::null_mut(),
         |m| log_to(logger, env, &cname, ERROR, "logStatusError", m),
         || {
+            if let Err(msg) = eom_runtime::cpu::check() {
+                return fail(&msg);
+            }
             let Some(name) = name else { return fail("instanceName is null") };
             let kind = match kind {
                 0 => Kind::ModelExchange,

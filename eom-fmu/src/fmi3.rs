@@ -118,6 +118,9 @@ unsafe fn instantiate(
         std::ptr::null_mut(),
         |m| log_to(logger, env, ERROR, "logStatusError", m),
         || {
+            if let Err(msg) = eom_runtime::cpu::check() {
+                return fail(&msg);
+            }
             let Some(name) = name else { return fail("instanceName is null") };
             let Some(token) = token else { return fail("instantiationToken is null") };
             let Some(res) = resources else { return fail("resourcePath is null (the FMU has resources)") };

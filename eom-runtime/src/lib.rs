@@ -12,11 +12,13 @@
 //!   implicit L-stable ESDIRK behind one function, with failures that report the
 //!   time and the state;
 //! * [`attitude`]: quaternion to direction cosines and 3-2-1 Euler angles;
-//! * [`record`]: CSV output written atomically (temporary file and rename).
+//! * [`record`]: CSV output written atomically (temporary file and rename);
+//! * [`cpu`]: whether the processor has the features the build uses.
 //!
 //! Units are SI throughout; time is in seconds.
 
 pub mod attitude;
+pub mod cpu;
 pub mod elimination;
 pub mod error;
 pub mod integrate;
