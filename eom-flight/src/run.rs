@@ -8,8 +8,9 @@ use crate::guidance::{GravityTurn, Programme, Steering, Table};
 use crate::history::{CaseRun, row, write_csv};
 use crate::scenario::{Case, Law, Scenario};
 use crate::sim::{Diagnostics, Flight};
+use crate::slosh::SloshLoads;
 use crate::summary::{Summary, SweepPoint, case_summary, slosh_induced_settling, summary};
-use eom_runtime::{Method, Options, Stats, System, integrate};
+use eom_runtime::{Method, Options, Stats, System, integrate, integrate_with_steps};
 use std::path::Path;
 
 /// The integrator settings of a flight.
@@ -38,20 +39,36 @@ pub fn steering(sc: &Scenario) -> Result<Steering, FlyError> {
         (Law::GravityTurn, Some(gt), _) => {
             let mut samples = Vec::new();
             let design = Steering::GravityTurn(GravityTurn::new(gt));
-            fly_with(sc, &design_case(), design, false, &mut |_, _, d| samples.push(d.command))?;
+            fly_with(sc, &design_case(), design, Loads::None, &mut |_, _, d| samples.push(d.command))?;
             Ok(Steering::Table(Table::new(sc.flight.output_step, samples)))
         }
         _ => Err(FlyError::Setup { case: "design".into(), message: "the guidance law's table is missing".into() }),
     }
 }
 
+/// Where a flight computes its slosh loads.
+pub(crate) enum Loads<'a> {
+    /// Nowhere: the outputs' diagnostics carry none, and cost no
+    /// evaluation of the launcher's equations ([`Flight::diagnostics`]).
+    None,
+    /// At every output, with an evaluation of the launcher's equations
+    /// there ([`Flight::evaluate`]): the CSV files of `eom fly`.
+    AtOutputs,
+    /// At the start and every accepted step's end, handed to the callback
+    /// with the time: from the integrator's own derivative there
+    /// ([`Flight::loads_at`]), so that they cost no evaluation of the
+    /// equations; the outputs' diagnostics carry none, as with `None`.
+    AtSteps(&'a mut dyn FnMut(f64, &SloshLoads)),
+}
+
 /// Flies `case` with `steering`, calling `sink` with the time, state and
-/// diagnostics (with the slosh loads if `loads`) at every output.
+/// diagnostics at every output, and computing the slosh loads as `loads`
+/// says.
 pub(crate) fn fly_with(
     sc: &Scenario,
     case: &Case,
     steering: Steering,
-    loads: bool,
+    loads: Loads<'_>,
     sink: &mut dyn FnMut(f64, &[f64], &Diagnostics),
 ) -> Result<Stats, FlyError> {
     let flight =
@@ -59,16 +76,29 @@ pub(crate) fn fly_with(
     let mut dx = vec![0.0; flight.nq() + flight.nv()];
     let mut guard = crate::guard::Guard::default();
     let mut tripped = None;
-    integrate(&flight, 0.0, &flight.initial_state(), sc.flight.duration, &options(sc), &mut |t, x| {
-        let d = flight.evaluate_with(t, x, &mut dx, loads).map_err(|e| e.to_string())?;
+    let at_outputs = matches!(loads, Loads::AtOutputs);
+    let mut output = |t: f64, x: &[f64]| {
+        let d = if at_outputs { flight.evaluate_with(t, x, &mut dx, true) } else { flight.diagnostics(t, x) }
+            .map_err(|e| e.to_string())?;
         if let Err(reason) = guard.check(sc, t, x, &d) {
             tripped = Some((reason.clone(), d.altitude, d.air_data.speed));
             return Err(reason);
         }
         sink(t, x, &d);
         Ok(())
-    })
-    .map_err(|error| match tripped.take() {
+    };
+    let (t0, x0, tf, opts) = (0.0, flight.initial_state(), sc.flight.duration, options(sc));
+    let flown = match loads {
+        Loads::AtSteps(at_step) => {
+            let mut step = |t: f64, x: &[f64], dx: &[f64]| {
+                at_step(t, &flight.loads_at(t, x, dx).map_err(|e| e.to_string())?);
+                Ok(())
+            };
+            integrate_with_steps(&flight, t0, &x0, tf, &opts, &mut output, Some(&mut step))
+        }
+        Loads::None | Loads::AtOutputs => integrate(&flight, t0, &x0, tf, &opts, &mut output),
+    };
+    flown.map_err(|error| match tripped.take() {
         Some((reason, altitude, speed)) => {
             FlyError::Guard { case: case.name.clone(), time: error.t, reason, altitude, speed }
         }
@@ -114,7 +144,7 @@ pub fn fly_case(
     progress: &mut dyn FnMut(f64),
 ) -> Result<CaseRun, FlyError> {
     let mut rows = Vec::new();
-    let stats = fly_with(sc, case, steering.clone(), true, &mut |t, x, d| {
+    let stats = fly_with(sc, case, steering.clone(), Loads::AtOutputs, &mut |t, x, d| {
         rows.push(row(t, x, d));
         progress(t);
     })?;

@@ -142,6 +142,14 @@ fn hinge_shapes(modes: &[Mode], hinges: &[usize], node: &[Rated]) -> Vec<Rated> 
     out
 }
 
+/// The schedule, loop and diagnostics at one `(t, x)` ([`Flight::looped`]).
+struct Looped {
+    d: Diagnostics,
+    s: Vec<Rated>,
+    lp: LoopOutput<f64>,
+    g_ned: Vector3<f64>,
+}
+
 /// The flight of one case, as a first-order system.
 pub struct Flight {
     case: Case,
@@ -251,6 +259,49 @@ impl Flight {
         dx: &mut [f64],
         slosh_loads: bool,
     ) -> Result<Diagnostics, EvalError> {
+        let Looped { mut d, s, lp, g_ned } = self.looped(t, x)?;
+        let u = Self::inputs(&lp, &g_ned);
+        // model parameters and rates
+        let (p, r) = self.parameters(&s, d.axial_acceleration.max(1.0));
+        let (qv, wv) = Self::model_state_with(x, &lp);
+        let mut dyn_ = Launcher::dynamics(t, &qv, &wv, &p, &r, &u);
+        // locked in place: a copy of M in `solve` was a tenth of the
+        // evaluation's memory traffic
+        self.lock(&mut dyn_.mass, &mut dyn_.forces);
+        let acc = Launcher::solve_mass(&dyn_.mass, &dyn_.forces)?;
+        dx[..NQ].copy_from_slice(dyn_.rates.as_slice());
+        dx[NQ..NQ + NV].copy_from_slice(acc.as_slice());
+        dx[DELTA_P..DELTA_P + 2].copy_from_slice(&lp.delta_rate);
+        dx[INTEGRAL..INTEGRAL + 2].copy_from_slice(&lp.integral_rate);
+        if slosh_loads {
+            d.slosh = self.loads(x, acc.as_slice(), &s, &lp, &p, &g_ned);
+        }
+        Ok(d)
+    }
+
+    /// The diagnostics at `(t, x)` that need no accelerations: everything
+    /// of [`Flight::evaluate`]'s but the slosh loads (zero), without the
+    /// launcher's equations.
+    pub fn diagnostics(&self, t: f64, x: &[f64]) -> Result<Diagnostics, EvalError> {
+        self.looped(t, x).map(|l| l.d)
+    }
+
+    /// The slosh loads at `(t, x)` from the state's derivative `dx` there
+    /// (`f(t, x)`, e.g. the integrator's: its accelerations
+    /// `dx[NQ..NQ + NV]` are used, not computed): [`Flight::evaluate`]'s
+    /// loads where `dx` is its rates.
+    pub fn loads_at(&self, t: f64, x: &[f64], dx: &[f64]) -> Result<SloshLoads, EvalError> {
+        if dx.len() != x.len() || dx.iter().any(|v| !v.is_finite()) {
+            return Err(EvalError::NonFinite { what: "state derivative".into() });
+        }
+        let Looped { d, s, lp, g_ned } = self.looped(t, x)?;
+        let (p, _) = self.parameters(&s, d.axial_acceleration.max(1.0));
+        Ok(self.loads(x, &dx[NQ..NQ + NV], &s, &lp, &p, &g_ned))
+    }
+
+    /// The schedule, environment and loop at `(t, x)`, and the diagnostics
+    /// they give.
+    fn looped(&self, t: f64, x: &[f64]) -> Result<Looped, EvalError> {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state".into() });
         }
@@ -277,62 +328,61 @@ impl Flight {
         d.delta_cmd = lp.delta_cmd;
         d.delta_rate = lp.delta_rate;
         d.axial_acceleration = lp.axial_acceleration;
-        let u = Self::inputs(&lp, &g_ned);
-        // model parameters and rates
-        let (p, r) = self.parameters(&s, d.axial_acceleration.max(1.0));
-        let (qv, wv) = Self::model_state_with(x, &lp);
-        let mut dyn_ = Launcher::dynamics(t, &qv, &wv, &p, &r, &u);
-        // locked in place: a copy of M in `solve` was a tenth of the
-        // evaluation's memory traffic
-        self.lock(&mut dyn_.mass, &mut dyn_.forces);
-        let acc = Launcher::solve_mass(&dyn_.mass, &dyn_.forces)?;
-        dx[..NQ].copy_from_slice(dyn_.rates.as_slice());
-        dx[NQ..NQ + NV].copy_from_slice(acc.as_slice());
-        dx[DELTA_P..DELTA_P + 2].copy_from_slice(&lp.delta_rate);
-        dx[INTEGRAL..INTEGRAL + 2].copy_from_slice(&lp.integral_rate);
-        if slosh_loads {
-            let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
-            let v_body = Vector3::new(x[U], x[U + 1], x[U + 2]);
-            let om = Vector3::new(x[U + 3], x[U + 4], x[U + 5]);
-            let body = BodyMotion {
-                velocity: v_body,
-                omega: om,
-                velocity_rate: Vector3::new(acc[0], acc[1], acc[2]),
-                omega_rate: Vector3::new(acc[3], acc[4], acc[5]),
-                gravity: att.inverse_transform_vector(&g_ned),
-            };
-            let rated = |v: Rated| Rates { value: v.value, rate: v.rate, rate2: v.rate2 };
-            let bobs = (0..MODEL_TANKS).flat_map(|j| (0..MODEL_MODES).map(move |k| (j, k))).map(|(j, k)| {
-                let i = self.schedule.slosh(j, k);
-                let (iz, iy) = (PSI_Z + j * MODEL_MODES + k, PSI_Y + j * MODEL_MODES + k);
-                // velocity 6 + n is the rate of coordinate 7 + n
-                let angle = |c: usize| Rates { value: x[c], rate: x[NQ + c - 1], rate2: acc[c - 1] };
-                // the hinge's elastic displacement Σ Φ η, rate and acceleration
-                // (a quasi-static mode's rate and acceleration are zero)
-                let elastic = [0, 1, 2].map(|n| {
-                    let of = |first: usize, eta: &[f64; MODEL_BENDING], phi: &[f64; MODEL_BENDING]| -> f64 {
-                        (0..MODEL_BENDING)
-                            .map(|b| {
-                                let c = first + b;
-                                phi[b] * [eta[b], x[NQ + c - 1], acc[c - 1]][n]
-                            })
-                            .sum()
-                    };
-                    Vector3::new(0.0, of(ETA_Y, &lp.eta_y, &p.Phy[j][k]), of(ETA_Z, &lp.eta_z, &p.Phz[j][k]))
-                });
-                Bob {
-                    mass: s[i].value,
-                    length: rated(s[i + 1]),
-                    hinge: rated(s[i + 2]),
-                    damping: p.cs[j][k],
-                    psi_z: angle(iz),
-                    psi_y: angle(iy),
-                    elastic,
-                }
+        Ok(Looped { d, s, lp, g_ned })
+    }
+
+    /// The slosh loads at state `x` with the accelerations `acc` (the
+    /// model's velocities' rates, `NV` of them), the schedule `s`, the
+    /// loop `lp`, the parameters `p` and gravity `g_ned` (m/s², NED).
+    fn loads(
+        &self,
+        x: &[f64],
+        acc: &[f64],
+        s: &[Rated],
+        lp: &LoopOutput<f64>,
+        p: &LauncherParameters,
+        g_ned: &Vector3<f64>,
+    ) -> SloshLoads {
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
+        let v_body = Vector3::new(x[U], x[U + 1], x[U + 2]);
+        let om = Vector3::new(x[U + 3], x[U + 4], x[U + 5]);
+        let body = BodyMotion {
+            velocity: v_body,
+            omega: om,
+            velocity_rate: Vector3::new(acc[0], acc[1], acc[2]),
+            omega_rate: Vector3::new(acc[3], acc[4], acc[5]),
+            gravity: att.inverse_transform_vector(g_ned),
+        };
+        let rated = |v: Rated| Rates { value: v.value, rate: v.rate, rate2: v.rate2 };
+        let bobs = (0..MODEL_TANKS).flat_map(|j| (0..MODEL_MODES).map(move |k| (j, k))).map(|(j, k)| {
+            let i = self.schedule.slosh(j, k);
+            let (iz, iy) = (PSI_Z + j * MODEL_MODES + k, PSI_Y + j * MODEL_MODES + k);
+            // velocity 6 + n is the rate of coordinate 7 + n
+            let angle = |c: usize| Rates { value: x[c], rate: x[NQ + c - 1], rate2: acc[c - 1] };
+            // the hinge's elastic displacement Σ Φ η, rate and acceleration
+            // (a quasi-static mode's rate and acceleration are zero)
+            let elastic = [0, 1, 2].map(|n| {
+                let of = |first: usize, eta: &[f64; MODEL_BENDING], phi: &[f64; MODEL_BENDING]| -> f64 {
+                    (0..MODEL_BENDING)
+                        .map(|b| {
+                            let c = first + b;
+                            phi[b] * [eta[b], x[NQ + c - 1], acc[c - 1]][n]
+                        })
+                        .sum()
+                };
+                Vector3::new(0.0, of(ETA_Y, &lp.eta_y, &p.Phy[j][k]), of(ETA_Z, &lp.eta_z, &p.Phz[j][k]))
             });
-            d.slosh = slosh::loads(bobs, &body, !self.case.slosh);
-        }
-        Ok(d)
+            Bob {
+                mass: s[i].value,
+                length: rated(s[i + 1]),
+                hinge: rated(s[i + 2]),
+                damping: p.cs[j][k],
+                psi_z: angle(iz),
+                psi_y: angle(iy),
+                elastic,
+            }
+        });
+        slosh::loads(bobs, &body, !self.case.slosh)
     }
 
     /// What the loop holds fixed at `(t, x)` ([`Frozen`]), and gravity,

@@ -435,3 +435,33 @@ fn tabulated_hinge_shapes_are_the_shapes_at_the_hinges() {
     assert!(at_nodes < 1e-13, "at the nodes: {at_nodes:e}");
     assert!(halfway < 1e-12, "halfway: {halfway:e}");
 }
+
+/// A campaign's loads come from the integrator's derivative
+/// ([`Flight::loads_at`]) and its outputs' diagnostics skip the launcher's
+/// equations ([`Flight::diagnostics`]): at a state with every load present
+/// (max q, gust, gimbal deflected, slosh and the dynamic bending mode
+/// moving), both are [`Flight::evaluate`]'s bit for bit when handed its
+/// rates; the loads follow the accelerations handed in; a non-finite
+/// derivative is an error, not a load.
+#[test]
+fn loads_from_the_integrators_derivative_are_the_evaluations() {
+    let sc = scenario();
+    let t = 74.5;
+    let (f, x) = eom_flight::run::state_at(&sc, "elastic_wind_quasi_static", t).unwrap_or_else(|e| panic!("{e}"));
+    let mut dx = vec![0.0; x.len()];
+    let d = f.evaluate(t, &x, &mut dx).unwrap_or_else(|e| panic!("{e}"));
+    assert!(d.slosh.sloshing_moment.y.abs() > 1.0 && d.slosh.hinge_force.z.abs() > 1.0, "{:?}", d.slosh);
+    assert_eq!(f.loads_at(t, &x, &dx).unwrap_or_else(|e| panic!("{e}")), d.slosh);
+    let mut without = d.clone();
+    without.slosh = Default::default();
+    let plain = f.diagnostics(t, &x).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(format!("{plain:?}"), format!("{without:?}"));
+    // a pendulum's angular acceleration 1 rad/s² larger: the sloshing
+    // moment changes (the pendulum's m l² ψ̈ and m l ψ̈ terms)
+    let mut other = dx.clone();
+    other[NQ + eom_flight::sim::PSI_Y - 1] += 1.0;
+    let moved = f.loads_at(t, &x, &other).unwrap_or_else(|e| panic!("{e}"));
+    assert!((moved.sloshing_moment - d.slosh.sloshing_moment).norm() > 1.0, "{moved:?} vs {:?}", d.slosh);
+    other[NQ] = f64::NAN;
+    assert!(f.loads_at(t, &x, &other).is_err());
+}

@@ -210,9 +210,16 @@ impl Prepared {
             return failed(None, format!("the drawn scenario is refused: {}", list.join("; ")));
         }
         let top = if self.case.wind { sc.wind.top() } else { None };
-        let mut gather = metrics::Gather::new(top);
-        let flown =
-            crate::run::fly_with(&sc, &self.case, self.steering.clone(), true, &mut |t, x, d| gather.sample(t, x, d));
+        let gather = std::cell::RefCell::new(metrics::Gather::new(top));
+        let mut at_step = |t: f64, s: &crate::slosh::SloshLoads| gather.borrow_mut().sample_loads(t, s);
+        let flown = crate::run::fly_with(
+            &sc,
+            &self.case,
+            self.steering.clone(),
+            crate::run::Loads::AtSteps(&mut at_step),
+            &mut |t, x, d| gather.borrow_mut().sample(t, x, d),
+        );
+        let gather = gather.into_inner();
         match flown {
             Ok(_) => Row { run, drawn, metrics: gather.finish(), status: Status::Ok },
             Err(FlyError::Guard { time, reason, .. }) => failed(Some(time), reason),

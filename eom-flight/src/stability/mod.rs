@@ -94,7 +94,7 @@ impl Nominal {
 /// Flies the nominal (calm) flight of `case`.
 pub fn nominal(sc: &Scenario, case: &Case, steering: &Steering) -> Result<Nominal, FlyError> {
     let mut n = Nominal::default();
-    crate::run::fly_with(sc, case, steering.clone(), false, &mut |t, x, d| {
+    crate::run::fly_with(sc, case, steering.clone(), crate::run::Loads::None, &mut |t, x, d| {
         n.t.push(t);
         n.x.push(x.to_vec());
         n.qbar.push(d.air_data.qbar);

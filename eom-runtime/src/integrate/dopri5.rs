@@ -108,6 +108,9 @@ pub(crate) struct Step<'a> {
     pub t: f64,
     pub y_prev: &'a [f64],
     pub y: &'a [f64],
+    /// `f(t, y)`: the derivative at the step's end (the next step's first
+    /// stage; at the start, the first step's).
+    pub dy: &'a [f64],
     /// `y(t_prev)`, `y(t) − y(t_prev)` and the Hermite terms of the step.
     cont: &'a [Vec<f64>; 4],
     h: f64,
@@ -274,7 +277,7 @@ pub(crate) fn solve(
         sv.eval(t, Buffer::Stage(0))?;
         Ok(h)
     };
-    let start = Step { t_prev: t, t, y_prev: &y, y: &y, cont: &sv.cont, h: 0.0 };
+    let start = Step { t_prev: t, t, y_prev: &y, y: &y, dy: &sv.k[0], cont: &sv.cont, h: 0.0 };
     match observe(&start) {
         Next::Continue => {}
         Next::Stop => return Ok(Counts { evals: sv.evals, ..counts }),
@@ -364,7 +367,7 @@ pub(crate) fn solve(
             }
             counts.accepted += 1;
             h = constrain(h * scale, s.h_min, s.h_max);
-            let step = Step { t_prev, t, y_prev: &y_prev, y: &y, cont: &sv.cont, h: h_prev };
+            let step = Step { t_prev, t, y_prev: &y_prev, y: &y, dy: &sv.k[0], cont: &sv.cont, h: h_prev };
             match observe(&step) {
                 Next::Continue => {}
                 Next::Stop => break,
@@ -504,7 +507,7 @@ mod tests {
             Ok(())
         };
         let fsal = Fsal { ode: Ode::new(sys), last: RefCell::new((f64::NAN, vec![], vec![])) };
-        let mut sampler = Sampler::new(sys, 0.0, tf, opts.output_step, &mut sink);
+        let mut sampler = Sampler::new(sys, 0.0, tf, opts.output_step, &mut sink, None);
         let mut handler = CrateSampler { sampler: &mut sampler, ode: &fsal.ode };
         let m = ExplicitRungeKutta::dopri5()
             .rtol(rtol)
@@ -590,6 +593,56 @@ mod tests {
     }
 
     #[test]
+    fn the_step_sink_gets_every_step_with_its_derivative() {
+        // The rigid body (restarts, rejections) by Dormand–Prince, whose
+        // derivative is its seventh stage, and by RK4, whose derivative the
+        // sampler evaluates: the start and every accepted step's end, in
+        // time order, to tf, each with f(t, x) to rounding, and outputs and
+        // trajectory as without the step sink.
+        let x0 = [1.0, 0.0, 0.0, 0.0, 0.4, -0.9, 0.6];
+        let tf = 12.0;
+        for method in [Method::dopri5(1e-8), Method::Rk4 { h: 0.05 }] {
+            let opts = Options { method, output_step: Some(0.25), ..Options::default() };
+            let mut plain = Vec::new();
+            let s0 = integrate(&Body, 0.0, &x0, tf, &opts, &mut |t, x| {
+                plain.push((t, x.to_vec()));
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+            let (mut outputs, mut steps) = (Vec::new(), Vec::new());
+            let s1 = crate::integrate::integrate_with_steps(
+                &Body,
+                0.0,
+                &x0,
+                tf,
+                &opts,
+                &mut |t, x| {
+                    outputs.push((t, x.to_vec()));
+                    Ok(())
+                },
+                Some(&mut |t: f64, x: &[f64], dx: &[f64]| {
+                    steps.push((t, x.to_vec(), dx.to_vec()));
+                    Ok(())
+                }),
+            )
+            .unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(s0, s1, "{method:?}");
+            assert_eq!(plain, outputs, "{method:?}");
+            assert_eq!(steps.len(), s1.accepted + 1, "{method:?}");
+            assert_eq!(steps[0].0, 0.0);
+            assert!((steps[steps.len() - 1].0 - tf).abs() < 1e-12, "{method:?}");
+            assert!(steps.windows(2).all(|w| w[1].0 > w[0].0), "{method:?}");
+            for (t, x, dx) in &steps {
+                let mut f = [0.0; 7];
+                Body.rhs(*t, x, &mut f).unwrap_or_else(|e| panic!("{e}"));
+                for (a, b) in dx.iter().zip(&f) {
+                    assert!((a - b).abs() <= 1e-13 * (1.0 + b.abs()), "{method:?} at {t}: {dx:?} against {f:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn the_interpolant_is_cubic_hermite() {
         // through both ends with their derivatives: exact for a cubic,
         // y = 1 + 2τ − τ² + 3τ³ with τ = t − 1 on [1, 1.5]
@@ -607,7 +660,7 @@ mod tests {
         let ydiff = y1 - y0;
         let bspl = h * dy(t0) - ydiff;
         let cont = [vec![y0], vec![ydiff], vec![bspl], vec![ydiff - h * dy(t1) - bspl]];
-        let step = Step { t_prev: t0, t: t1, y_prev: &[y0], y: &[y1], cont: &cont, h };
+        let step = Step { t_prev: t0, t: t1, y_prev: &[y0], y: &[y1], dy: &[dy(t1)], cont: &cont, h };
         for t in [1.0, 1.1, 1.25, 1.4, 1.5] {
             let mut out = [0.0];
             step.interpolate(t, &mut out);

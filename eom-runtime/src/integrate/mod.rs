@@ -90,6 +90,12 @@ impl Default for Options {
 /// Receives outputs `(t, x)`; an error stops the run.
 pub type Sink<'a> = dyn FnMut(f64, &[f64]) -> Result<(), String> + 'a;
 
+/// Receives the start and every accepted step's end `(t, x, ẋ)`, with
+/// `ẋ = f(t, x)` as the method has it (Dormand–Prince: its seventh stage,
+/// evaluated at the new solution to rounding; the other methods: evaluated
+/// for the sink); an error stops the run.
+pub type StepSink<'a> = dyn FnMut(f64, &[f64], &[f64]) -> Result<(), String> + 'a;
+
 /// Counts of one run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
@@ -116,6 +122,22 @@ pub fn integrate(
     tf: f64,
     opts: &Options,
     sink: &mut Sink<'_>,
+) -> Result<Stats, SimError> {
+    integrate_with_steps(sys, t0, x0, tf, opts, sink, None)
+}
+
+/// [`integrate`], handing also the start and every accepted step's end,
+/// with the state's derivative there, to `steps` (for quantities that
+/// need the accelerations: sampled at the steps, they cost no evaluation
+/// with Dormand–Prince).
+pub fn integrate_with_steps(
+    sys: &dyn System,
+    t0: f64,
+    x0: &[f64],
+    tf: f64,
+    opts: &Options,
+    sink: &mut Sink<'_>,
+    steps: Option<&mut StepSink<'_>>,
 ) -> Result<Stats, SimError> {
     let names = sys.state_names();
     let fail = |kind: SimErrorKind, t: f64, state: Vec<f64>| SimError { kind, t, state, names: names.clone() };
@@ -144,10 +166,13 @@ pub fn integrate(
         x0v = DVector::from_vec(projected);
     }
     if let Method::Dopri5 { rtol, atol, h_max } = opts.method {
-        return dopri5_run(sys, t0, x0v.as_slice(), tf, opts, (rtol, atol, h_max), sink, &fail);
+        return dopri5_run(sys, t0, x0v.as_slice(), tf, opts, (rtol, atol, h_max), sink, steps, &fail);
     }
     let ode = Ode::new(sys);
-    let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink);
+    // the sink's own lifetime shortened to the borrow's (a coercion
+    // `Option` does not make by itself)
+    let steps = steps.map(|s| s as &mut StepSink<'_>);
+    let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink, steps);
     let mut handler = CrateSampler { sampler: &mut sampler, ode: &ode };
     let problem = IVP::ode(&ode, t0, tf, x0v);
     let result = match opts.method {
@@ -207,6 +232,7 @@ fn dopri5_run(
     opts: &Options,
     (rtol, atol, h_max): (f64, f64, f64),
     sink: &mut Sink<'_>,
+    steps: Option<&mut StepSink<'_>>,
     fail: &dyn Fn(SimErrorKind, f64, Vec<f64>) -> SimError,
 ) -> Result<Stats, SimError> {
     let settings = dopri5::Settings {
@@ -217,7 +243,10 @@ fn dopri5_run(
         max_steps: opts.max_steps,
         h0: opts.h0,
     };
-    let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink);
+    // the sink's own lifetime shortened to the borrow's (a coercion
+    // `Option` does not make by itself)
+    let steps = steps.map(|s| s as &mut StepSink<'_>);
+    let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink, steps);
     let mut observe = |s: &dopri5::Step<'_>| {
         let mut interpolate = |t: f64| {
             (s.t_prev..=s.t).contains(&t).then(|| {
@@ -226,7 +255,7 @@ fn dopri5_run(
                 y
             })
         };
-        sampler.after_step(s.t, s.t_prev, s.y, s.y_prev, &mut interpolate)
+        sampler.after_step(s.t, s.t_prev, s.y, s.y_prev, Some(s.dy), &mut interpolate)
     };
     let result = dopri5::solve(sys, t0, tf, x0, settings, &mut observe);
     let (outputs, restarts) = (sampler.outputs, sampler.restarts);

@@ -9,8 +9,11 @@ use crate::system::System;
 use differential_equations::prelude::*;
 use nalgebra::DVector;
 
-pub(crate) struct Sampler<'a, 'b> {
+pub(crate) struct Sampler<'a, 'b, 'c> {
     sys: &'a dyn System,
+    /// Receives every accepted step's end with its derivative.
+    steps: Option<&'c mut super::StepSink<'c>>,
+    stepped: bool,
     t0: f64,
     tf: f64,
     step: Option<f64>,
@@ -24,10 +27,19 @@ pub(crate) struct Sampler<'a, 'b> {
     margin: Option<f64>,
 }
 
-impl<'a, 'b> Sampler<'a, 'b> {
-    pub(crate) fn new(sys: &'a dyn System, t0: f64, tf: f64, step: Option<f64>, sink: &'b mut super::Sink<'b>) -> Self {
+impl<'a, 'b, 'c> Sampler<'a, 'b, 'c> {
+    pub(crate) fn new(
+        sys: &'a dyn System,
+        t0: f64,
+        tf: f64,
+        step: Option<f64>,
+        sink: &'b mut super::Sink<'b>,
+        steps: Option<&'c mut super::StepSink<'c>>,
+    ) -> Self {
         Sampler {
             sys,
+            steps,
+            stepped: false,
             t0,
             tf,
             step,
@@ -61,22 +73,46 @@ impl<'a, 'b> Sampler<'a, 'b> {
     }
 }
 
-impl Sampler<'_, '_> {
+impl Sampler<'_, '_, '_> {
     /// After the accepted step `(t_prev, y_prev) → (t_curr, y_curr)` (and
-    /// once at the start, with `t_prev = t_curr`): the outputs it covers,
-    /// from `interpolate` (`None` outside the step: the step's end is
-    /// used), the failure checks and the projection.
+    /// once at the start, with `t_prev = t_curr`): the step's end to the
+    /// step sink, with its derivative `dy` (`None`: evaluated here), the
+    /// outputs it covers, from `interpolate` (`None` outside the step: the
+    /// step's end is used), the failure checks and the projection.
     pub(crate) fn after_step(
         &mut self,
         t_curr: f64,
         t_prev: f64,
         y_curr: &[f64],
         y_prev: &[f64],
+        dy: Option<&[f64]>,
         interpolate: &mut dyn FnMut(f64) -> Option<Vec<f64>>,
     ) -> Next {
         if y_curr.iter().any(|v| !v.is_finite()) {
             self.error = Some((SimErrorKind::NonFiniteState, t_curr, y_curr.to_vec()));
             return Next::Stop;
+        }
+        if let Some(steps) = self.steps.as_mut()
+            && (t_curr > t_prev || !self.stepped)
+        {
+            self.stepped = true;
+            let evaluated;
+            let dy = match dy {
+                Some(dy) => dy,
+                None => {
+                    let mut d = vec![0.0; y_curr.len()];
+                    if let Err(e) = self.sys.rhs(t_curr, y_curr, &mut d) {
+                        self.error = Some((SimErrorKind::Eval(e), t_curr, y_curr.to_vec()));
+                        return Next::Stop;
+                    }
+                    evaluated = d;
+                    &evaluated
+                }
+            };
+            if let Err(m) = steps(t_curr, y_curr, dy) {
+                self.error = Some((SimErrorKind::Output(m), t_curr, y_curr.to_vec()));
+                return Next::Stop;
+            }
         }
         if !self.started {
             self.started = true;
@@ -152,12 +188,12 @@ impl Sampler<'_, '_> {
 
 /// The sampler as the crate's output handler (RK4 and the implicit
 /// method), with the adapter's evaluation failures as a stop.
-pub(crate) struct CrateSampler<'s, 'a, 'b> {
-    pub(crate) sampler: &'s mut Sampler<'a, 'b>,
+pub(crate) struct CrateSampler<'s, 'a, 'b, 'c> {
+    pub(crate) sampler: &'s mut Sampler<'a, 'b, 'c>,
     pub(crate) ode: &'s Ode<'s>,
 }
 
-impl Solout<f64, DVector<f64>> for &mut CrateSampler<'_, '_, '_> {
+impl Solout<f64, DVector<f64>> for &mut CrateSampler<'_, '_, '_, '_> {
     fn solout<I>(
         &mut self,
         t_curr: f64,
@@ -174,7 +210,7 @@ impl Solout<f64, DVector<f64>> for &mut CrateSampler<'_, '_, '_> {
             return ControlFlag::Terminate;
         }
         let mut interpolate = |t: f64| interpolator.interpolate(t).ok().map(|y| y.as_slice().to_vec());
-        match self.sampler.after_step(t_curr, t_prev, y_curr.as_slice(), y_prev.as_slice(), &mut interpolate) {
+        match self.sampler.after_step(t_curr, t_prev, y_curr.as_slice(), y_prev.as_slice(), None, &mut interpolate) {
             Next::Continue => ControlFlag::Continue,
             Next::Stop => ControlFlag::Terminate,
             Next::Restart(y) => ControlFlag::ModifyState(t_curr, DVector::from_vec(y)),
