@@ -142,9 +142,9 @@ fn hinge_shapes(modes: &[Mode], hinges: &[usize], node: &[Rated]) -> Vec<Rated> 
     out
 }
 
-/// The schedule, loop and diagnostics at one `(t, x)` ([`Flight::looped`]).
+/// What the equations and the loads take from [`Flight::looped`]: the
+/// schedule at `t`, the loop's output and gravity (m/s², NED).
 struct Looped {
-    d: Diagnostics,
     s: Vec<Rated>,
     lp: LoopOutput<f64>,
     g_ned: Vector3<f64>,
@@ -259,7 +259,8 @@ impl Flight {
         dx: &mut [f64],
         slosh_loads: bool,
     ) -> Result<Diagnostics, EvalError> {
-        let Looped { mut d, s, lp, g_ned } = self.looped(t, x)?;
+        let mut d = Diagnostics::default();
+        let Looped { s, lp, g_ned } = self.looped(t, x, &mut d)?;
         let u = Self::inputs(&lp, &g_ned);
         // model parameters and rates
         let (p, r) = self.parameters(&s, d.axial_acceleration.max(1.0));
@@ -283,7 +284,9 @@ impl Flight {
     /// of [`Flight::evaluate`]'s but the slosh loads (zero), without the
     /// launcher's equations.
     pub fn diagnostics(&self, t: f64, x: &[f64]) -> Result<Diagnostics, EvalError> {
-        self.looped(t, x).map(|l| l.d)
+        let mut d = Diagnostics::default();
+        self.looped(t, x, &mut d)?;
+        Ok(d)
     }
 
     /// The slosh loads at `(t, x)` from the state's derivative `dx` there
@@ -294,19 +297,24 @@ impl Flight {
         if dx.len() != x.len() || dx.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state derivative".into() });
         }
-        let Looped { d, s, lp, g_ned } = self.looped(t, x)?;
+        let mut d = Diagnostics::default();
+        let Looped { s, lp, g_ned } = self.looped(t, x, &mut d)?;
         let (p, _) = self.parameters(&s, d.axial_acceleration.max(1.0));
         Ok(self.loads(x, &dx[NQ..NQ + NV], &s, &lp, &p, &g_ned))
     }
 
-    /// The schedule, environment and loop at `(t, x)`, and the diagnostics
-    /// they give.
-    fn looped(&self, t: f64, x: &[f64]) -> Result<Looped, EvalError> {
+    /// The schedule, environment and loop at `(t, x)`: the diagnostics
+    /// they give into `d` (all but the slosh loads, which it leaves), and
+    /// the schedule, the loop's output and gravity (m/s², NED) for the
+    /// equations and the loads. Inlined: it is most of the flight's
+    /// evaluation ([`Flight::evaluate_with`]), which had it in its body.
+    #[inline(always)]
+    fn looped(&self, t: f64, x: &[f64], d: &mut Diagnostics) -> Result<Looped, EvalError> {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state".into() });
         }
         let s = self.schedule.at(t);
-        let mut d = Diagnostics { mass: s[q::TOTAL].value, ..Default::default() };
+        d.mass = s[q::TOTAL].value;
         let (frozen, g_ned) = self.frozen(t, x, &s);
         let lp = closed_loop(&self.sc, &frozen, &Self::loop_state(x), None);
         if lp.eta_y.iter().chain(&lp.eta_z).any(|v| !v.is_finite()) {
@@ -328,7 +336,7 @@ impl Flight {
         d.delta_cmd = lp.delta_cmd;
         d.delta_rate = lp.delta_rate;
         d.axial_acceleration = lp.axial_acceleration;
-        Ok(Looped { d, s, lp, g_ned })
+        Ok(Looped { s, lp, g_ned })
     }
 
     /// The slosh loads at state `x` with the accelerations `acc` (the
