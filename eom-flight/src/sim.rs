@@ -294,7 +294,14 @@ impl Flight {
     /// `dx[NQ..NQ + NV]` are used, not computed): [`Flight::evaluate`]'s
     /// loads where `dx` is its rates.
     pub fn loads_at(&self, t: f64, x: &[f64], dx: &[f64]) -> Result<SloshLoads, EvalError> {
-        if dx.len() != x.len() || dx.iter().any(|v| !v.is_finite()) {
+        if dx.len() != x.len() {
+            return Err(EvalError::Callback(format!(
+                "the state derivative has {} components, the state {}",
+                dx.len(),
+                x.len()
+            )));
+        }
+        if dx.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state derivative".into() });
         }
         let mut d = Diagnostics::default();

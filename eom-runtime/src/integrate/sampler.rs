@@ -11,9 +11,8 @@ use nalgebra::DVector;
 
 pub(crate) struct Sampler<'a, 'b, 'c> {
     sys: &'a dyn System,
-    /// Receives every accepted step's end with its derivative.
+    /// Receives the start and every accepted step's end with its derivative.
     steps: Option<&'c mut super::StepSink<'c>>,
-    stepped: bool,
     t0: f64,
     tf: f64,
     step: Option<f64>,
@@ -39,7 +38,6 @@ impl<'a, 'b, 'c> Sampler<'a, 'b, 'c> {
         Sampler {
             sys,
             steps,
-            stepped: false,
             t0,
             tf,
             step,
@@ -92,10 +90,10 @@ impl Sampler<'_, '_, '_> {
             self.error = Some((SimErrorKind::NonFiniteState, t_curr, y_curr.to_vec()));
             return Next::Stop;
         }
+        // the start (before `started` is set below), then each step's end
         if let Some(steps) = self.steps.as_mut()
-            && (t_curr > t_prev || !self.stepped)
+            && (t_curr > t_prev || !self.started)
         {
-            self.stepped = true;
             let evaluated;
             let dy = match dy {
                 Some(dy) => dy,
