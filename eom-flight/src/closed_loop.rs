@@ -137,7 +137,8 @@ pub fn closed_loop<T: RealField + Copy>(
     let f_aero = aerodynamics::force(a, &air_data);
     let r_cp = Vector3::new(c(a.center_of_pressure - f.x_cm), T::zero(), T::zero());
     let pr = &sc.propulsion;
-    let [eta_y, eta_z] = bending_in_effect(f, x, &f_aero);
+    let gimbal = propulsion::Gimbal::new(x.delta[0], x.delta[1]);
+    let [eta_y, eta_z] = bending_in_effect(f, x, &gimbal, &f_aero);
     let (mut e_y, mut e_z, mut s_y, mut s_z) = (T::zero(), T::zero(), T::zero(), T::zero());
     for b in 0..MODEL_BENDING {
         e_y += eta_y[b] * c(f.shape_thrust[b]);
@@ -145,7 +146,7 @@ pub fn closed_loop<T: RealField + Copy>(
         s_y += eta_y[b] * c(f.slope_thrust[b]);
         s_z += eta_z[b] * c(f.slope_thrust[b]);
     }
-    let f_eng = propulsion::force(&f.thrust, x.delta[0], x.delta[1], (s_y, s_z));
+    let f_eng = propulsion::force(&f.thrust, &gimbal, (s_y, s_z));
     let r_e = Vector3::new(c(pr.position - f.x_cm), e_y, e_z);
     let coriolis = att.inverse_transform_vector(&f.earth.coriolis_ned(&velocity_ned));
     let force = f_aero + f_eng + coriolis * c(f.mass);
@@ -204,9 +205,11 @@ pub fn closed_loop<T: RealField + Copy>(
 /// form, so dual numbers carry its derivatives. Near the aft end `Φ Φ′ < 0`
 /// and `T > 0`, so `1 − T G > 1`; where `1 − T G ≤ 0` (static divergence)
 /// the quasi-static coordinates are NaN, which the flight reports.
+/// `gimbal` is the control engine's at `x.delta`.
 pub fn bending_in_effect<T: RealField + Copy>(
     f: &Frozen,
     x: &LoopState<T>,
+    gimbal: &propulsion::Gimbal<T>,
     f_aero: &Vector3<T>,
 ) -> [[T; MODEL_BENDING]; 2] {
     let c = |v: f64| -> T { nalgebra::convert(v) };
@@ -223,8 +226,8 @@ pub fn bending_in_effect<T: RealField + Copy>(
             *s += eta[p][b] * c(f.slope_thrust[b]);
         }
     }
-    let f_d = propulsion::force(&f.thrust, x.delta[0], x.delta[1], (slope[0], slope[1]));
-    let f_1 = propulsion::force(&f.thrust, x.delta[0], x.delta[1], (slope[0] + T::one(), slope[1] + T::one()));
+    let f_d = propulsion::force(&f.thrust, gimbal, (slope[0], slope[1]));
+    let f_1 = propulsion::force(&f.thrust, gimbal, (slope[0] + T::one(), slope[1] + T::one()));
     let g: T = qs().map(|(b, k)| c(f.slope_thrust[b] * f.shape_thrust[b] / k)).fold(T::zero(), |a, v| a + v);
     for (p, axis) in [(0, 1), (1, 2)] {
         let (fd, t, fa) = (f_d[axis], f_1[axis] - f_d[axis], f_aero[axis]);

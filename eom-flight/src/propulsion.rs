@@ -32,16 +32,30 @@ pub fn thrust(p: &Propulsion, pressure: f64) -> Thrust {
     }
 }
 
-/// The engines' force, N, in body axes, with gimbal angles `delta_p`,
-/// `delta_y` (rad) and bending slopes `slope = (s_y, s_z)` at the thrust
-/// point (rad).
-pub fn force<T: RealField + Copy>(th: &Thrust, delta_p: T, delta_y: T, slope: (T, T)) -> Vector3<T> {
+/// The control engine's gimbal angles `delta_p`, `delta_y` (rad) by their
+/// cosines and sines, computed once for the several forces of one
+/// evaluation ([`force`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Gimbal<T> {
+    cos_p: T,
+    sin_p: T,
+    cos_y: T,
+    sin_y: T,
+}
+
+impl<T: RealField + Copy> Gimbal<T> {
+    /// The gimbal at angles `delta_p`, `delta_y`, rad (signs as in the
+    /// module's documentation).
+    pub fn new(delta_p: T, delta_y: T) -> Gimbal<T> {
+        Gimbal { cos_p: delta_p.cos(), sin_p: delta_p.sin(), cos_y: delta_y.cos(), sin_y: delta_y.sin() }
+    }
+}
+
+/// The engines' force, N, in body axes, with the gimbal `g` and bending
+/// slopes `slope = (s_y, s_z)` at the thrust point (rad).
+pub fn force<T: RealField + Copy>(th: &Thrust, g: &Gimbal<T>, slope: (T, T)) -> Vector3<T> {
     let (f1, f2): (T, T) = (nalgebra::convert(th.main), nalgebra::convert(th.control));
-    Vector3::new(
-        f1 + f2 * delta_p.cos() * delta_y.cos(),
-        (f1 + f2) * slope.0 - f2 * delta_y.sin(),
-        (f1 + f2) * slope.1 + f2 * delta_p.sin(),
-    )
+    Vector3::new(f1 + f2 * g.cos_p * g.cos_y, (f1 + f2) * slope.0 - f2 * g.sin_y, (f1 + f2) * slope.1 + f2 * g.sin_p)
 }
 
 #[cfg(test)]
@@ -62,7 +76,7 @@ mod tests {
     fn engine_moment_is_the_virtual_work_and_eq_27_has_a_sign_error() {
         let th = Thrust { main: 300e3, control: 60e3 };
         let (x_e, e_z, s, beta) = (-9.4, 0.013, 0.004, 0.03);
-        let f = force(&th, beta, 0.0, (0.0, s));
+        let f = force(&th, &Gimbal::new(beta, 0.0), (0.0, s));
         let r = Vector3::new(x_e, 0.0, e_z);
         // the work of F over a small rotation about body y, by central differences
         let rot = |a: f64| nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), a);

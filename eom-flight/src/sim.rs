@@ -142,12 +142,45 @@ fn hinge_shapes(modes: &[Mode], hinges: &[usize], node: &[Rated]) -> Vec<Rated> 
     out
 }
 
+/// The most quantities a schedule node of the model's vehicle holds: the
+/// vehicle's five, each tank's two, each pendulum's three and, in elastic
+/// cases, its hinge's shape in each bending mode ([`hinge_shapes`]).
+const SCHEDULE_WIDTH: usize =
+    q::TANKS + 2 * MODEL_TANKS + 3 * MODEL_TANKS * MODEL_MODES + MODEL_TANKS * MODEL_MODES * MODEL_BENDING;
+
+/// The schedule at one time, on the stack (the evaluation allocates
+/// nothing): the first `len` of `buf` ([`Schedule::width`]).
+#[derive(Clone, Copy)]
+struct Row {
+    buf: [Rated; SCHEDULE_WIDTH],
+    len: usize,
+}
+
+impl std::ops::Deref for Row {
+    type Target = [Rated];
+    fn deref(&self) -> &[Rated] {
+        &self.buf[..self.len]
+    }
+}
+
 /// What the equations and the loads take from [`Flight::looped`]: the
 /// schedule at `t`, the loop's output and gravity (m/s², NED).
 struct Looped {
-    s: Vec<Rated>,
+    s: Row,
     lp: LoopOutput<f64>,
     g_ned: Vector3<f64>,
+}
+
+/// The last evaluation's time and state, with what it computed on the way
+/// to the equations (the schedule, the loop's output, gravity and the
+/// model's parameters): [`Flight::loads_at`] at a step's end, where the
+/// integrator has just evaluated the flight (Dormand–Prince's seventh
+/// stage, at the new solution to rounding), takes them from here instead
+/// of computing them again.
+struct Memo {
+    t: f64,
+    x: [f64; NX],
+    kept: Option<(Looped, LauncherParameters)>,
 }
 
 /// The flight of one case, as a first-order system.
@@ -167,6 +200,8 @@ pub struct Flight {
     locked: [bool; NV],
     quasi_static: [bool; MODEL_BENDING],
     azimuth: f64,
+    /// Kept by every evaluation once [`Flight::remember_evaluations`] asks.
+    memo: Option<std::cell::RefCell<Box<Memo>>>,
 }
 
 impl Flight {
@@ -192,6 +227,12 @@ impl Flight {
             .map(|(j, k)| schedule.slosh(j, k))
             .collect();
         let hinge_shapes = case.elasticity.then(|| schedule.append(|node| hinge_shapes(&modes, &hinges, node)));
+        if schedule.width() > SCHEDULE_WIDTH {
+            return Err(format!(
+                "the vehicle's schedule has {} quantities, the model's at most {SCHEDULE_WIDTH}",
+                schedule.width()
+            ));
+        }
         let (x_e, x_cp) = (sc.propulsion.position, sc.aerodynamics.center_of_pressure);
         let fixed_point_shapes = [
             std::array::from_fn(|b| modes[b].shape(x_e)),
@@ -210,6 +251,7 @@ impl Flight {
             locked,
             quasi_static,
             azimuth: sc.site.azimuth_deg.to_radians(),
+            memo: None,
         })
     }
 
@@ -260,11 +302,12 @@ impl Flight {
         slosh_loads: bool,
     ) -> Result<Diagnostics, EvalError> {
         let mut d = Diagnostics::default();
-        let Looped { s, lp, g_ned } = self.looped(t, x, &mut d)?;
-        let u = Self::inputs(&lp, &g_ned);
+        let looped = self.looped(t, x, &mut d)?;
+        let Looped { s, lp, g_ned } = &looped;
+        let u = Self::inputs(lp, g_ned);
         // model parameters and rates
-        let (p, r) = self.parameters(&s, d.axial_acceleration.max(1.0));
-        let (qv, wv) = Self::model_state_with(x, &lp);
+        let (p, r) = self.parameters(s, d.axial_acceleration.max(1.0));
+        let (qv, wv) = Self::model_state_with(x, lp);
         let mut dyn_ = Launcher::dynamics(t, &qv, &wv, &p, &r, &u);
         // locked in place: a copy of M in `solve` was a tenth of the
         // evaluation's memory traffic
@@ -275,9 +318,24 @@ impl Flight {
         dx[DELTA_P..DELTA_P + 2].copy_from_slice(&lp.delta_rate);
         dx[INTEGRAL..INTEGRAL + 2].copy_from_slice(&lp.integral_rate);
         if slosh_loads {
-            d.slosh = self.loads(x, acc.as_slice(), &s, &lp, &p, &g_ned);
+            d.slosh = self.loads(x, acc.as_slice(), s, lp, &p, g_ned);
+        }
+        if let Some(memo) = &self.memo
+            && x.len() == NX
+        {
+            let mut m = memo.borrow_mut();
+            m.t = t;
+            m.x.copy_from_slice(x);
+            m.kept = Some((looped, p));
         }
         Ok(d)
+    }
+
+    /// From now on every evaluation keeps what [`Flight::loads_at`] needs
+    /// ([`Memo`]): for loads at the integrator's steps.
+    pub fn remember_evaluations(&mut self) {
+        let m = Memo { t: f64::NAN, x: [0.0; NX], kept: None };
+        self.memo = Some(std::cell::RefCell::new(Box::new(m)));
     }
 
     /// The diagnostics at `(t, x)` that need no accelerations: everything
@@ -304,10 +362,21 @@ impl Flight {
         if dx.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state derivative".into() });
         }
+        let acc = &dx[NQ..NQ + NV];
+        if let Some(memo) = &self.memo {
+            let m = memo.borrow();
+            // the last evaluation was at this point (to rounding)
+            if let Some((Looped { s, lp, g_ned }, p)) = &m.kept
+                && m.t == t
+                && eom_runtime::same_point(&m.x, x)
+            {
+                return Ok(self.loads(x, acc, s, lp, p, g_ned));
+            }
+        }
         let mut d = Diagnostics::default();
         let Looped { s, lp, g_ned } = self.looped(t, x, &mut d)?;
         let (p, _) = self.parameters(&s, d.axial_acceleration.max(1.0));
-        Ok(self.loads(x, &dx[NQ..NQ + NV], &s, &lp, &p, &g_ned))
+        Ok(self.loads(x, acc, &s, &lp, &p, &g_ned))
     }
 
     /// The schedule, environment and loop at `(t, x)`: the diagnostics
@@ -320,7 +389,8 @@ impl Flight {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state".into() });
         }
-        let s = self.schedule.at(t);
+        let mut s = Row { buf: [Rated::default(); SCHEDULE_WIDTH], len: self.schedule.width() };
+        self.schedule.at_into(t, &mut s.buf[..s.len]);
         d.mass = s[q::TOTAL].value;
         let (frozen, g_ned) = self.frozen(t, x, &s);
         let lp = closed_loop(&self.sc, &frozen, &Self::loop_state(x), None);

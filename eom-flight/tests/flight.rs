@@ -465,3 +465,40 @@ fn loads_from_the_integrators_derivative_are_the_evaluations() {
     other[NQ] = f64::NAN;
     assert!(f.loads_at(t, &x, &other).is_err());
 }
+
+/// A flight that keeps its last evaluation ([`Flight::remember_evaluations`],
+/// for a campaign's loads at the integrator's steps) gives the loads of a
+/// fresh flight: where it was just evaluated, bit for bit (the same
+/// schedule, loop and parameters), and elsewhere (another state at the same
+/// time, or the same state at another time) those computed anew, never the
+/// kept ones.
+#[test]
+fn a_flight_that_keeps_its_last_evaluation_gives_the_same_loads() {
+    let sc = scenario();
+    let t = 74.5;
+    let (fresh, x) = eom_flight::run::state_at(&sc, "elastic_wind_quasi_static", t).unwrap_or_else(|e| panic!("{e}"));
+    let (mut kept, _) =
+        eom_flight::run::state_at(&sc, "elastic_wind_quasi_static", t).unwrap_or_else(|e| panic!("{e}"));
+    kept.remember_evaluations();
+    let mut dx = vec![0.0; x.len()];
+    let d = fresh.evaluate(t, &x, &mut dx).unwrap_or_else(|e| panic!("{e}"));
+    let loads = |f: &Flight, t: f64, x: &[f64], dx: &[f64]| f.loads_at(t, x, dx).unwrap_or_else(|e| panic!("{e}"));
+    let mut dk = vec![0.0; x.len()];
+    kept.rhs(t, &x, &mut dk).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(dk, dx);
+    assert_eq!(loads(&kept, t, &x, &dk), d.slosh);
+    // the gimbal 2° over and the pitch rate 0.05 rad/s up: another loop
+    // output (engine force, axial acceleration, so the pendulums' damping)
+    let mut y = x.clone();
+    y[eom_flight::sim::DELTA_P] += 2f64.to_radians();
+    y[NQ + 4] += 0.05;
+    let mut dy = vec![0.0; y.len()];
+    fresh.rhs(t, &y, &mut dy).unwrap_or_else(|e| panic!("{e}"));
+    let (anew, stale) = (loads(&fresh, t, &y, &dy), loads(&kept, t, &y, &dy));
+    assert_eq!(stale, anew);
+    assert_ne!(anew, d.slosh);
+    // the same state 0.5 s later: another schedule (masses, lengths, hinges)
+    let (t2, anew) = (t + 0.5, loads(&fresh, t + 0.5, &x, &dx));
+    assert_eq!(loads(&kept, t2, &x, &dx), anew);
+    assert_ne!(anew, d.slosh);
+}

@@ -30,7 +30,7 @@ pub mod temporaries;
 
 pub use elimination::Elimination;
 pub use error::{EvalError, SimError, SimErrorKind};
-pub use integrate::{Method, Options, Stats, integrate, integrate_with_steps};
+pub use integrate::{Method, Options, Stats, integrate, integrate_with_steps, same_point};
 pub use linsolve::{Cholesky, solve_spd};
 pub use model::{
     Compiled, DRIFT, Dynamics, Energy, JacobianTerms, Model, SINGULARITY_MARGIN, accelerations_planned, groups_drifted,

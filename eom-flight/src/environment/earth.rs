@@ -39,18 +39,30 @@ pub fn geodetic_to_ecef(lat: f64, lon: f64, h: f64) -> Vector3<f64> {
 /// below 1e-11 rad and 1e-5 m for heights up to 100 km (see the tests;
 /// longitude is not needed by the flight).
 pub fn ecef_to_geodetic(r: &Vector3<f64>) -> (f64, f64) {
+    let (y, x, h) = bowring(r);
+    (y.atan2(x), h)
+}
+
+/// Bowring's step at ECEF position `r`: `tan φ = y / x` with
+/// `y = z + e′² b sin³u`, `x = p − e² a cos³u` for the parametric latitude
+/// `tan u = z a / (p b)`, and the height along the normal
+/// `h = p cos φ + z sin φ − a² / N(φ)`, well conditioned at any latitude.
+/// The sines and cosines are the legs over the hypotenuse, so that the
+/// flight's altitude (every evaluation) takes no trigonometric function.
+fn bowring(r: &Vector3<f64>) -> (f64, f64, f64) {
     let p = r.xy().norm();
     let e2 = e2();
     let b = A * (1.0 - F);
     let ep2 = e2 / (1.0 - e2);
-    let u = (r[2] * A).atan2(p * b);
-    let (su, cu) = u.sin_cos();
-    let lat = (r[2] + ep2 * b * su * su * su).atan2(p - e2 * A * cu * cu * cu);
-    let (sl, cl) = lat.sin_cos();
+    let unit = |y: f64, x: f64| {
+        let hyp = (y * y + x * x).sqrt();
+        (y / hyp, x / hyp)
+    };
+    let (su, cu) = unit(r[2] * A, p * b);
+    let (y, x) = (r[2] + ep2 * b * su * su * su, p - e2 * A * cu * cu * cu);
+    let (sl, cl) = unit(y, x);
     let n = A / (1.0 - e2 * sl * sl).sqrt();
-    // height along the normal, well conditioned at any latitude
-    let h = p * cl + r[2] * sl - A * A / n;
-    (lat, h)
+    (y, x, p * cl + r[2] * sl - A * A / n)
 }
 
 /// Gravitation of the Earth with J2, m/s², at ECEF position `r`:
@@ -96,7 +108,7 @@ impl Earth {
 
     /// Height above the ellipsoid, m, of a point in NED components.
     pub fn altitude(&self, ned: &Vector3<f64>) -> f64 {
-        ecef_to_geodetic(&self.ecef(ned)).1
+        bowring(&self.ecef(ned)).2
     }
 
     fn gravity_at(&self, r: &Vector3<f64>) -> Vector3<f64> {
@@ -113,7 +125,7 @@ impl Earth {
     /// transformation to ECEF).
     pub fn altitude_and_gravity(&self, ned: &Vector3<f64>) -> (f64, Vector3<f64>) {
         let r = self.ecef(ned);
-        (ecef_to_geodetic(&r).1, self.gravity_at(&r))
+        (bowring(&r).2, self.gravity_at(&r))
     }
 
     /// The Coriolis acceleration `−2 Ω × v`, m/s², for a velocity `v` in

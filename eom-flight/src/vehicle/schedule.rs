@@ -95,6 +95,19 @@ impl Schedule {
 
     /// All quantities at time `t` (clamped to the tabulated span).
     pub fn at(&self, t: f64) -> Vec<Rated> {
+        let mut out = vec![Rated::default(); self.width()];
+        self.at_into(t, &mut out);
+        out
+    }
+
+    /// How many quantities a node holds.
+    pub fn width(&self) -> usize {
+        self.nodes.first().map_or(0, Vec::len)
+    }
+
+    /// [`Schedule::at`] into `out`, which holds [`Schedule::width`]
+    /// quantities (the flight's evaluation: no allocation).
+    pub fn at_into(&self, t: f64, out: &mut [Rated]) {
         let t = t.clamp(0.0, self.end);
         let k = ((t / STEP).floor() as usize).min(self.nodes.len().saturating_sub(2));
         let (a, b) = (&self.nodes[k], &self.nodes[(k + 1).min(self.nodes.len() - 1)]);
@@ -103,14 +116,14 @@ impl Schedule {
         let dt = t - t0;
         let s = dt / h;
         let [w0, w1, w2, w3] = hermite_weights(s, h);
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| Rated {
+        debug_assert_eq!(out.len(), a.len());
+        for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+            *o = Rated {
                 value: w0 * x.value + w1 * x.rate + w2 * y.value + w3 * y.rate,
                 rate: w0 * x.rate + w1 * x.rate2 + w2 * y.rate + w3 * y.rate2,
                 rate2: x.rate2 + (y.rate2 - x.rate2) * s,
-            })
-            .collect()
+            };
+        }
     }
 
     /// Index of tank `j`'s (liquid mass, fill height).

@@ -393,7 +393,7 @@ pub(crate) fn solve(
 /// within 64 ε of the larger magnitude (a sum of seven terms in two orders
 /// differs by a few ε of its terms; where the terms cancel, the test fails
 /// and the new solution is evaluated).
-pub(crate) fn same_point(a: &[f64], b: &[f64]) -> bool {
+pub fn same_point(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 64.0 * f64::EPSILON * x.abs().max(y.abs()))
 }
 

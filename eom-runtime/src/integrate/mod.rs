@@ -18,6 +18,7 @@
 //!   see [`crate::model::DRIFT`]), and the restarts it causes are counted.
 
 mod dopri5;
+pub use dopri5::same_point;
 mod ode;
 mod sampler;
 
