@@ -14,9 +14,10 @@ use eom_runtime::{Method, Options, Stats, System, integrate, integrate_with_step
 use std::path::Path;
 
 /// The integrator settings of a flight.
-fn options(sc: &Scenario) -> Options {
+fn options(sc: &Scenario, case: &Case) -> Options {
+    let tol = case.tolerance.unwrap_or(sc.flight.tolerance);
     Options {
-        method: Method::Dopri5 { rtol: sc.flight.tolerance, atol: sc.flight.tolerance, h_max: 0.1 },
+        method: Method::Dopri5 { rtol: tol, atol: tol, h_max: 0.1 },
         output_step: Some(sc.flight.output_step),
         max_steps: crate::guard::MAX_STEPS,
         h_min: crate::guard::MIN_STEP,
@@ -26,7 +27,14 @@ fn options(sc: &Scenario) -> Options {
 
 /// The design flight's case: calm air, liquid locked, rigid structure.
 pub fn design_case() -> Case {
-    Case { name: "design".into(), slosh: false, wind: false, elasticity: false, quasi_static_modes: vec![] }
+    Case {
+        name: "design".into(),
+        slosh: false,
+        wind: false,
+        elasticity: false,
+        quasi_static_modes: vec![],
+        tolerance: None,
+    }
 }
 
 /// The guidance every case flies. For the gravity turn: the command of the
@@ -87,7 +95,7 @@ pub(crate) fn fly_with(
         sink(t, x, &d);
         Ok(())
     };
-    let (t0, x0, tf, opts) = (0.0, flight.initial_state(), sc.flight.duration, options(sc));
+    let (t0, x0, tf, opts) = (0.0, flight.initial_state(), sc.flight.duration, options(sc, case));
     let flown = match loads {
         Loads::AtSteps(at_step) => {
             let mut step = |t: f64, x: &[f64], dx: &[f64]| {
@@ -127,7 +135,7 @@ pub fn state_at(sc: &Scenario, case: &str, at: f64) -> Result<(Flight, Vec<f64>)
         return Ok((flight, x0));
     }
     let mut last = x0.clone();
-    let opts = Options { output_step: None, ..options(sc) };
+    let opts = Options { output_step: None, ..options(sc, c) };
     integrate(&flight, 0.0, &x0, at, &opts, &mut |_, x| {
         last.copy_from_slice(x);
         Ok(())

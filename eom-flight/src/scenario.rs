@@ -287,6 +287,13 @@ pub struct Case {
     /// mode of an elastic case is dynamic. Only with `elasticity = true`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub quasi_static_modes: Vec<usize>,
+    /// The integrator's tolerance for this case (relative and absolute, as
+    /// `flight.tolerance`, which it replaces; `None`, the default: that
+    /// one). For a case whose outputs need more than the others', such as
+    /// a dynamic bending mode whose steps are already held by the
+    /// integrator's stability, so that a tighter tolerance costs little.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
 }
 
 /// A bad scenario: the key, what was expected, what was found.
@@ -638,6 +645,9 @@ impl Scenario {
             }
             if self.cases[..i].iter().any(|o| o.name == case.name) {
                 c.fail(format!("cases[{i}].name"), "a name not used by an earlier case", format!("{:?}", case.name));
+            }
+            if let Some(tol) = case.tolerance {
+                c.within(&format!("cases[{i}].tolerance"), tol, 1e-12, 1e-2);
             }
             let key = format!("cases[{i}].quasi_static_modes");
             if !case.quasi_static_modes.is_empty() && !case.elasticity {

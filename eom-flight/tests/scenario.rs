@@ -54,6 +54,17 @@ fn quasi_static_modes_name_existing_modes_of_an_elastic_case() {
 }
 
 #[test]
+fn a_cases_own_tolerance_is_a_tolerance() {
+    // elastic_wind (the fifth case) sets 1e-7
+    let s = Scenario::from_toml(PAPER_SCENARIO).unwrap_or_else(|e| panic!("{e:?}"));
+    assert_eq!(s.cases[4].tolerance, Some(1e-7));
+    assert_eq!(s.cases[0].tolerance, None);
+    says(&edited("tolerance = 1e-7 ", "tolerance = 0.0 "), &["cases[4].tolerance", "0"]);
+    says(&edited("tolerance = 1e-7 ", "tolerance = 0.5 "), &["cases[4].tolerance", "0.5"]);
+    says(&edited("tolerance = 1e-7 ", "tolerance = \"fine\" "), &["tolerance", "invalid type"]);
+}
+
+#[test]
 fn missing_unknown_and_mistyped_keys() {
     says(&edited("duration = 120.0", ""), &["missing field `duration`"]);
     says(&edited("tolerance = 1e-5", "tolerance = 1e-5\ncolour = 3"), &["unknown field `colour`"]);

@@ -56,7 +56,14 @@ fn flight(case: &Case) -> Flight {
 #[test]
 fn jacobian_matches_central_differences_of_the_flight() {
     let sc = scenario();
-    let case = Case { name: "a".into(), slosh: true, wind: true, elasticity: true, quasi_static_modes: vec![] };
+    let case = Case {
+        name: "a".into(),
+        slosh: true,
+        wind: true,
+        elasticity: true,
+        quasi_static_modes: vec![],
+        tolerance: None,
+    };
     let f = flight(&case);
     let (_, nom) = &nominals()[0];
     let t = 74.0;
@@ -289,7 +296,14 @@ fn uncoupled_slosh_frequency_is_that_of_the_pendulum_in_the_axial_acceleration()
 #[test]
 fn open_loop_rigid_root_matches_the_short_period_closed_form() {
     let sc = scenario();
-    let case = &Case { name: "rigid".into(), slosh: false, wind: false, elasticity: false, quasi_static_modes: vec![] };
+    let case = &Case {
+        name: "rigid".into(),
+        slosh: false,
+        wind: false,
+        elasticity: false,
+        quasi_static_modes: vec![],
+        tolerance: None,
+    };
     let nom = &nominal(&sc, case, guidance()).unwrap_or_else(|e| panic!("{e}"));
     let f = flight(case);
     let i = (0..nom.qbar.len()).max_by(|&a, &b| nom.qbar[a].total_cmp(&nom.qbar[b])).unwrap_or(0);

@@ -51,6 +51,7 @@ pub fn configurations() -> Vec<(&'static str, Case)> {
         wind: false,
         elasticity: true,
         quasi_static_modes: vec![],
+        tolerance: None,
     };
     vec![("slosh", case("stability_slosh", true)), ("no_slosh", case("stability_no_slosh", false))]
 }
