@@ -148,7 +148,7 @@ fn dopri5_converges_at_order_5() {
     // solution propagated with a fixed step.
     let errs: Vec<f64> = [0.1, 0.05, 0.025, 0.0125]
         .iter()
-        .map(|&h| spring_error(Method::Dopri5 { rtol: 1e6, atol: 1e6, h_max: h }, Some(h)))
+        .map(|&h| spring_error(Method::Dopri5 { rtol: 1e6, atol: 1e6, h_max: h, beta: 0.0 }, Some(h)))
         .collect();
     for p in orders(&errs) {
         assert!((p - 5.0).abs() < 0.3, "measured order {p} (errors {errs:?})");

@@ -14,10 +14,19 @@ use eom_runtime::{Method, Options, Stats, System, integrate, integrate_with_step
 use std::path::Path;
 
 /// The integrator settings of a flight.
+/// β of the flights' stabilized step control ([`Method::Dopri5`]). Measured
+/// on the built-in scenario against β = 0 (docs/speed.md, "Stabilized step
+/// control"): the campaign's runs 0–63 take 4.9 % fewer evaluations (0.04,
+/// DOPRI5's default: 3.3 %; 0.10: 15 % more, the control then too
+/// cautious), the dynamic elastic flights 13–14 % fewer, and the peaks of
+/// `eom fly`'s cases and of campaign runs 0–23 are as close to or closer
+/// to flights at tolerance 1e-9.
+pub const STEP_BETA: f64 = 0.06;
+
 fn options(sc: &Scenario, case: &Case) -> Options {
     let tol = case.tolerance.unwrap_or(sc.flight.tolerance);
     Options {
-        method: Method::Dopri5 { rtol: tol, atol: tol, h_max: 0.1 },
+        method: Method::Dopri5 { rtol: tol, atol: tol, h_max: 0.1, beta: STEP_BETA },
         output_step: Some(sc.flight.output_step),
         max_steps: crate::guard::MAX_STEPS,
         h_min: crate::guard::MIN_STEP,

@@ -179,7 +179,7 @@ fn slosh_mode_matches_a_free_response_of_the_frozen_system() {
     let xp: Vec<f64> = x0.iter().zip(dx.iter()).map(|(a, b)| a + b).collect();
     let sim = Frozen { flight: &f, t0 };
     let opts = Options {
-        method: Method::Dopri5 { rtol: 1e-11, atol: 1e-12, h_max: 0.002 },
+        method: Method::Dopri5 { rtol: 1e-11, atol: 1e-12, h_max: 0.002, beta: 0.0 },
         output_step: Some(0.002),
         ..Options::default()
     };

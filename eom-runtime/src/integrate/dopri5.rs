@@ -28,7 +28,10 @@
 //! as `‖·‖ = (1/n Σ (errᵢ / skᵢ)²)^½` with
 //! `skᵢ = atol + rtol max(|yᵢ|, |y₁ᵢ|)`. A step is accepted when the norm
 //! is at most 1; the next step is `h · clamp(0.9 ‖err‖^(−1/5), 0.2, 10)`,
-//! not larger than `h` right after a rejection, within `[h_min, h_max]`.
+//! not larger than `h` right after a rejection, within `[h_min, h_max]`;
+//! with the stabilized control (`β > 0`, Hairer's DOPRI5) the factor is
+//! `0.9 ‖err‖^−(1/5 − 0.75 β) ‖err_prev‖^β`, `err_prev` the last accepted
+//! step's norm, at least 10⁻⁴ (10⁻⁴ before the first).
 //!
 //! Between steps the outputs are the cubic Hermite interpolant through both
 //! ends and their derivatives. The crate's table also carries the
@@ -78,6 +81,8 @@ pub(crate) struct Settings {
     pub max_steps: usize,
     /// First step, s (`None`: estimated from the first derivatives).
     pub h0: Option<f64>,
+    /// β of the stabilized step control (0: the classical control).
+    pub beta: f64,
 }
 
 /// Why a run stopped early.
@@ -270,6 +275,8 @@ pub(crate) fn solve(
     let mut h = check_first(h0, &s, t0, tf)?;
     let mut h_prev = 0.0f64;
     let mut after_rejection = false;
+    // the last accepted step's error norm, for the stabilized control
+    let mut err_prev = 1e-4f64;
     let mut steps = 0usize;
     let restart = |sv: &mut Solver<'_>, t: f64, y: &[f64]| -> Result<f64, Failure> {
         let h = check_first(h0, &s, t, tf)?;
@@ -333,9 +340,14 @@ pub(crate) fn solve(
         // second error term is DOP853's), 1 where `err` is zero
         let deno = if err <= 0.0 { 1.0 } else { err };
         let err = h.abs() * err * (1.0 / (deno * n as f64)).sqrt();
+        let factor = if s.beta == 0.0 {
+            0.9 * err.powf(-(1.0 / ORDER))
+        } else {
+            0.9 * err.powf(-(1.0 / ORDER - 0.75 * s.beta)) * err_prev.powf(s.beta)
+        };
         // max then min, not clamp: a NaN error gives the smallest factor
         #[allow(clippy::manual_clamp)]
-        let mut scale = (0.9 * err.powf(-(1.0 / ORDER))).max(0.2).min(10.0);
+        let mut scale = factor.max(0.2).min(10.0);
         if err <= 1.0 {
             let t_new = t + h;
             // first same as last: k₇ was evaluated at the new solution
@@ -366,6 +378,7 @@ pub(crate) fn solve(
                 scale = scale.min(1.0);
             }
             counts.accepted += 1;
+            err_prev = err.max(1e-4);
             h = constrain(h * scale, s.h_min, s.h_max);
             let step = Step { t_prev, t, y_prev: &y_prev, y: &y, dy: &sv.k[0], cont: &sv.cont, h: h_prev };
             match observe(&step) {
@@ -500,7 +513,7 @@ mod tests {
     type Outputs = Vec<(f64, Vec<f64>)>;
 
     fn with_crate(sys: &dyn System, x0: &[f64], tf: f64, opts: &Options) -> (Outputs, usize, usize, usize) {
-        let Method::Dopri5 { rtol, atol, h_max } = opts.method else { unreachable!() };
+        let Method::Dopri5 { rtol, atol, h_max, .. } = opts.method else { unreachable!() };
         let mut out = Vec::new();
         let mut sink = |t: f64, x: &[f64]| {
             out.push((t, x.to_vec()));
@@ -542,7 +555,7 @@ mod tests {
         let (mut restarted, mut rejected) = (0, 0);
         for (tol, h_max, step) in [(1e-4, 0.5, Some(0.05)), (1e-9, f64::INFINITY, None), (1e-6, 0.1, Some(0.3))] {
             let opts = Options {
-                method: Method::Dopri5 { rtol: tol, atol: tol, h_max },
+                method: Method::Dopri5 { rtol: tol, atol: tol, h_max, beta: 0.0 },
                 output_step: step,
                 ..Options::default()
             };
@@ -590,6 +603,83 @@ mod tests {
         let last = out.last().unwrap_or_else(|| panic!("no output"));
         assert_eq!(last.0, tf);
         assert!((last.1[0] - tf.cos()).abs() < 1e-7 && (last.1[1] + tf.sin()).abs() < 1e-7, "{:?}", last.1);
+    }
+
+    /// A slow forced oscillator (1 rad/s) driving a fast, lightly damped
+    /// one (20 rad/s, ζ = 0.02) at small amplitude: the fast mode's error
+    /// estimate swings with its phase, as a slosh pendulum's third mode
+    /// does in a flight.
+    struct TwoModes;
+
+    impl System for TwoModes {
+        fn nq(&self) -> usize {
+            2
+        }
+        fn nv(&self) -> usize {
+            2
+        }
+        fn state_names(&self) -> Vec<String> {
+            ["x1", "x2", "v1", "v2"].map(String::from).to_vec()
+        }
+        fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
+            dx[0] = x[2];
+            dx[1] = x[3];
+            dx[2] = -x[0] + (0.5 * t).sin();
+            dx[3] = -400.0 * x[1] - 0.8 * x[3] + x[0];
+            Ok(())
+        }
+        fn energy(&self, _t: f64, _x: &[f64]) -> Result<Energy, EvalError> {
+            Ok(Energy::default())
+        }
+    }
+
+    #[test]
+    fn the_stabilized_control_keeps_the_accuracy_with_fewer_rejections() {
+        // The oscillator over 20 periods at tolerance 1e-8: with β = 0.06
+        // (other steps) the end is the closed form cos t, −sin t to the same
+        // order as the classical control's; a β outside [0, 0.2] is refused
+        // before the first evaluation.
+        let tf = 40.0 * std::f64::consts::PI;
+        let run = |beta: f64| {
+            let opts = Options {
+                method: Method::Dopri5 { rtol: 1e-8, atol: 1e-8, h_max: f64::INFINITY, beta },
+                ..Options::default()
+            };
+            let (out, s) = with_this(&Oscillator, &[1.0, 0.0], tf, &opts);
+            let last = out.last().unwrap_or_else(|| panic!("no output")).1.clone();
+            ((last[0] - tf.cos()).hypot(last[1] + tf.sin()), s)
+        };
+        let ((e0, s0), (e1, s1)) = (run(0.0), run(0.06));
+        assert!(e0 < 1e-5 && e1 < 1e-5, "{e0:e} {e1:e}");
+        assert!(e1 < 3.0 * e0 && e0 < 3.0 * e1, "{e0:e} {e1:e}");
+        assert_ne!((s0.accepted, s0.rejected), (s1.accepted, s1.rejected), "β changed no step");
+        let opts = Options {
+            method: Method::Dopri5 { rtol: 1e-8, atol: 1e-8, h_max: f64::INFINITY, beta: 0.3 },
+            ..Options::default()
+        };
+        let err = integrate(&Oscillator, 0.0, &[1.0, 0.0], 1.0, &opts, &mut |_, _| Ok(()))
+            .err()
+            .unwrap_or_else(|| panic!("β = 0.3 accepted"));
+        assert!(err.to_string().contains("beta 0.3"), "{err}");
+        // Two modes, the fast one at the steps' stability limit (the
+        // accepted steps are the same in number, about 583 in 60 s): the
+        // classical control rejects 105–116 steps, the stabilized one 25–30,
+        // and both end within 50 tolerances of the flight at 1e-12.
+        let last = |tol: f64, beta: f64| {
+            let opts = Options {
+                method: Method::Dopri5 { rtol: tol, atol: tol, h_max: f64::INFINITY, beta },
+                ..Options::default()
+            };
+            let (out, s) = with_this(&TwoModes, &[0.0; 4], 60.0, &opts);
+            (out.last().unwrap_or_else(|| panic!("no output")).1.clone(), s)
+        };
+        let (reference, _) = last(1e-12, 0.0);
+        for tol in [1e-4, 1e-5, 1e-6] {
+            let ((a, sa), (b, sb)) = (last(tol, 0.0), last(tol, 0.06));
+            let err = |y: &[f64]| y.iter().zip(&reference).map(|(p, q)| (p - q).abs()).fold(0.0f64, f64::max);
+            assert!(err(&a) < 50.0 * tol && err(&b) < 50.0 * tol, "tol {tol}: {:e} {:e}", err(&a), err(&b));
+            assert!(2 * sb.rejected <= sa.rejected && sb.rhs_evals < sa.rhs_evals, "tol {tol}: {sa:?} {sb:?}");
+        }
     }
 
     #[test]

@@ -45,6 +45,16 @@ pub enum Method {
         atol: f64,
         /// Largest step, s (`f64::INFINITY` for none).
         h_max: f64,
+        /// β of the stabilized (PI) step-size control, 0 to 0.2 (Hairer,
+        /// Nørsett & Wanner I, §IV.2 of vol. II and DOPRI5's `WORK(5)`,
+        /// whose default is 0.04): the next step scales by
+        /// `0.9 ‖err‖^−(1/5 − 0.75 β) ‖err_prev‖^β`, with `err_prev` the
+        /// last accepted step's error (at least 10⁻⁴). 0: the classical
+        /// `0.9 ‖err‖^−1/5`, step for step the differential-equations
+        /// crate's. A larger β follows an oscillating error estimate
+        /// (a lightly damped mode near the step's accuracy limit) with
+        /// fewer rejections.
+        beta: f64,
     },
     /// Kværnø's ESDIRK 5(4) (7 stages, implicit, L-stable), adaptive: for
     /// stiff systems such as fast bending modes. (The crate's Radau IIA 5
@@ -63,7 +73,7 @@ pub enum Method {
 impl Method {
     /// Dormand–Prince with tolerances `rtol = atol = tol`.
     pub fn dopri5(tol: f64) -> Method {
-        Method::Dopri5 { rtol: tol, atol: tol, h_max: f64::INFINITY }
+        Method::Dopri5 { rtol: tol, atol: tol, h_max: f64::INFINITY, beta: 0.0 }
     }
 }
 
@@ -166,8 +176,15 @@ pub fn integrate_with_steps(
     if sys.project(&mut projected) {
         x0v = DVector::from_vec(projected);
     }
-    if let Method::Dopri5 { rtol, atol, h_max } = opts.method {
-        return dopri5_run(sys, t0, x0v.as_slice(), tf, opts, (rtol, atol, h_max), sink, steps, &fail);
+    if let Method::Dopri5 { rtol, atol, h_max, beta } = opts.method {
+        if !(0.0..=0.2).contains(&beta) {
+            return Err(fail(
+                SimErrorKind::BadInput(format!("the step control's beta {beta} must be in [0, 0.2]")),
+                t0,
+                x0.to_vec(),
+            ));
+        }
+        return dopri5_run(sys, t0, x0v.as_slice(), tf, opts, (rtol, atol, h_max, beta), sink, steps, &fail);
     }
     let ode = Ode::new(sys);
     // the sink's own lifetime shortened to the borrow's (a coercion
@@ -231,7 +248,7 @@ fn dopri5_run(
     x0: &[f64],
     tf: f64,
     opts: &Options,
-    (rtol, atol, h_max): (f64, f64, f64),
+    (rtol, atol, h_max, beta): (f64, f64, f64, f64),
     sink: &mut Sink<'_>,
     steps: Option<&mut StepSink<'_>>,
     fail: &dyn Fn(SimErrorKind, f64, Vec<f64>) -> SimError,
@@ -243,6 +260,7 @@ fn dopri5_run(
         h_min: opts.h_min,
         max_steps: opts.max_steps,
         h0: opts.h0,
+        beta,
     };
     // the sink's own lifetime shortened to the borrow's (a coercion
     // `Option` does not make by itself)
