@@ -13,7 +13,6 @@ use crate::summary::{Summary, SweepPoint, case_summary, slosh_induced_settling, 
 use eom_runtime::{Method, Options, Stats, System, integrate, integrate_with_steps};
 use std::path::Path;
 
-/// The integrator settings of a flight.
 /// β of the flights' stabilized step control ([`Method::Dopri5`]). Measured
 /// on the built-in scenario against β = 0 (docs/speed.md, "Stabilized step
 /// control"): the campaign's runs 0–63 take 4.9 % fewer evaluations (0.04,
@@ -23,6 +22,8 @@ use std::path::Path;
 /// to flights at tolerance 1e-9.
 pub const STEP_BETA: f64 = 0.06;
 
+/// The integrator settings of a flight of `case`: its own tolerance, or
+/// the scenario's.
 fn options(sc: &Scenario, case: &Case) -> Options {
     let tol = case.tolerance.unwrap_or(sc.flight.tolerance);
     Options {

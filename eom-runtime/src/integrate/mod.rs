@@ -45,9 +45,9 @@ pub enum Method {
         atol: f64,
         /// Largest step, s (`f64::INFINITY` for none).
         h_max: f64,
-        /// β of the stabilized (PI) step-size control, 0 to 0.2 (Hairer,
-        /// Nørsett & Wanner I, §IV.2 of vol. II and DOPRI5's `WORK(5)`,
-        /// whose default is 0.04): the next step scales by
+        /// β of the stabilized (PI) step-size control, 0 to 0.2 (Hairer &
+        /// Wanner, *Solving Ordinary Differential Equations II*, §IV.2;
+        /// DOPRI5's `WORK(5)`, whose default is 0.04): the next step scales by
         /// `0.9 ‖err‖^−(1/5 − 0.75 β) ‖err_prev‖^β`, with `err_prev` the
         /// last accepted step's error (at least 10⁻⁴). 0: the classical
         /// `0.9 ‖err‖^−1/5`, step for step the differential-equations
@@ -176,6 +176,9 @@ pub fn integrate_with_steps(
     if sys.project(&mut projected) {
         x0v = DVector::from_vec(projected);
     }
+    // the sink's own lifetime shortened to the borrow's (a coercion
+    // `Option` does not make by itself)
+    let steps = steps.map(|s| s as &mut StepSink<'_>);
     if let Method::Dopri5 { rtol, atol, h_max, beta } = opts.method {
         if !(0.0..=0.2).contains(&beta) {
             return Err(fail(
@@ -187,9 +190,6 @@ pub fn integrate_with_steps(
         return dopri5_run(sys, t0, x0v.as_slice(), tf, opts, (rtol, atol, h_max, beta), sink, steps, &fail);
     }
     let ode = Ode::new(sys);
-    // the sink's own lifetime shortened to the borrow's (a coercion
-    // `Option` does not make by itself)
-    let steps = steps.map(|s| s as &mut StepSink<'_>);
     let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink, steps);
     let mut handler = CrateSampler { sampler: &mut sampler, ode: &ode };
     let problem = IVP::ode(&ode, t0, tf, x0v);
@@ -242,7 +242,7 @@ pub fn integrate_with_steps(
 
 /// [`integrate`] with this crate's Dormand–Prince ([`dopri5`]).
 #[allow(clippy::too_many_arguments)]
-fn dopri5_run(
+fn dopri5_run<'c>(
     sys: &dyn System,
     t0: f64,
     x0: &[f64],
@@ -250,7 +250,7 @@ fn dopri5_run(
     opts: &Options,
     (rtol, atol, h_max, beta): (f64, f64, f64, f64),
     sink: &mut Sink<'_>,
-    steps: Option<&mut StepSink<'_>>,
+    steps: Option<&'c mut StepSink<'c>>,
     fail: &dyn Fn(SimErrorKind, f64, Vec<f64>) -> SimError,
 ) -> Result<Stats, SimError> {
     let settings = dopri5::Settings {
@@ -262,9 +262,6 @@ fn dopri5_run(
         h0: opts.h0,
         beta,
     };
-    // the sink's own lifetime shortened to the borrow's (a coercion
-    // `Option` does not make by itself)
-    let steps = steps.map(|s| s as &mut StepSink<'_>);
     let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink, steps);
     let mut observe = |s: &dopri5::Step<'_>| {
         let mut interpolate = |t: f64| {
