@@ -22,6 +22,7 @@ pub mod __private {
         Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, accelerations_planned,
         kinematic_check, solve_planned,
     };
+    pub use eom_tape::lanes::{Lanes, sin_cos_lanes};
     pub use eom_tape::trig::{cos, sin, sin_cos, sin_cos_array};
     pub use eom_tape::{Program, Tape};
     pub use nalgebra;

@@ -218,8 +218,14 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
     });
     // the evaluation's statements, cut after M's last entry for the fused
     // `accelerations` (one pass for both functions)
-    let (head, tail, outs) = emit_tape_cut(eq, &tape, nv * nv);
-    let body = quote!(#head #tail);
+    let (head, tail, mut outs) = emit_tape_cut(eq, &tape, nv * nv);
+    let mut body = quote!(#head #tail);
+    // a large tape's repeated operations side by side (crate::lanes)
+    if tape.op_count() > INLINE_OPS
+        && let Some(laned) = crate::lanes::arrange(m, &pair_sin_cos(&tape))
+    {
+        (body, outs) = emit_laned(eq, &laned);
+    }
     let inline = if tape.op_count() <= INLINE_OPS { quote!(#[inline]) } else { quote!() };
     let pr = quote!(::eom::__private);
     let args = point_args(eq);
@@ -742,98 +748,7 @@ fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, Token
                 val.push(load);
                 continue;
             }
-            Op::Add(c0, ts) if ts.len() > LONG_SUM => {
-                // Long sums as statements: a chain `a + b + ...` of thousands of
-                // terms nests deeply enough to overflow rustc's stack.
-                let init = lit(*c0);
-                let steps = ts.iter().map(|(c, x)| {
-                    let x = &val[*x];
-                    match *c {
-                        1.0 => quote!(s += #x;),
-                        -1.0 => quote!(s -= #x;),
-                        c => {
-                            let l = lit(c);
-                            quote!(s += #l * #x;)
-                        }
-                    }
-                });
-                quote!({ let mut s: f64 = #init; #(#steps)* s })
-            }
-            Op::Add(c0, ts) => {
-                let mut e = if *c0 == 0.0 { TokenStream::new() } else { lit(*c0) };
-                for (k, (c, x)) in ts.iter().enumerate() {
-                    let x = &val[*x];
-                    let first = e.is_empty() && k == 0;
-                    e = match (*c, first) {
-                        (1.0, true) => quote!(#x),
-                        (-1.0, true) => quote!(-#x),
-                        (c, true) => {
-                            let l = lit(c);
-                            quote!(#l * #x)
-                        }
-                        (1.0, false) => quote!(#e + #x),
-                        (-1.0, false) => quote!(#e - #x),
-                        (c, false) if c < 0.0 => {
-                            let l = lit(-c);
-                            quote!(#e - #l * #x)
-                        }
-                        (c, false) => {
-                            let l = lit(c);
-                            quote!(#e + #l * #x)
-                        }
-                    };
-                }
-                e
-            }
-            Op::Mul(c, fs) => {
-                let mut num: Vec<TokenStream> = Vec::new();
-                let mut den: Vec<TokenStream> = Vec::new();
-                for (x, k) in fs {
-                    let x = &val[*x];
-                    let (neg, k) = if k.is_negative() { (true, k.neg()) } else { (false, *k) };
-                    let f = power(x, k);
-                    if neg { den.push(f) } else { num.push(f) }
-                }
-                let mut e = match num.split_first() {
-                    None => lit(c.abs()),
-                    Some((first, rest)) => {
-                        let mut e = quote!(#first);
-                        for f in rest {
-                            e = quote!(#e * #f);
-                        }
-                        if c.abs() != 1.0 {
-                            let l = lit(c.abs());
-                            e = quote!(#l * #e);
-                        }
-                        e
-                    }
-                };
-                if !den.is_empty() {
-                    let mut d = den[0].clone();
-                    for f in &den[1..] {
-                        d = quote!(#d * #f);
-                    }
-                    e = if den.len() == 1 { quote!(#e / #d) } else { quote!(#e / (#d)) };
-                }
-                if *c < 0.0 { quote!(-(#e)) } else { e }
-            }
-            Op::Pow(a, b) => {
-                let (a, b) = (&val[*a], &val[*b]);
-                quote!(f64::powf(#a, #b))
-            }
-            Op::Fn(f, a) => {
-                let a = &val[*a];
-                let name = format_ident!("{}", f.name());
-                match f {
-                    // eom's kernel for small angles (eom_tape::trig), as the interpreter
-                    Func::Sin | Func::Cos => quote!(::eom::__private::#name(#a)),
-                    _ => quote!(f64::#name(#a)),
-                }
-            }
-            Op::Atan2(a, b) => {
-                let (a, b) = (&val[*a], &val[*b]);
-                quote!(f64::atan2(#a, #b))
-            }
+            _ => op_expr(op, &|x| (val[x].clone(), false), false),
         };
         let (stmt, value) = temps.bind(&v, expr);
         body.extend(stmt);
@@ -844,6 +759,259 @@ fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, Token
     }
     let outs = tape.outputs.iter().map(|&i| val[i].clone()).collect();
     (first, body, outs)
+}
+
+/// The statements of a laned tape ([`crate::lanes::Laned`]) and, per
+/// output, its expression: each family in one statement over
+/// `eom_tape::lanes::Lanes`, four lanes a vector (a family of loads
+/// gathers them; a sine family and the cosine family of its argument, one
+/// `sin_cos_lanes` call), the scalar operations as [`emit_tape`] writes
+/// them, reading lane `b` of family `f` as `ln[f·C + b/4].lane(b % 4)`
+/// (`C` vectors a family). The families live in one scratch array `ln`,
+/// the scalar temporaries in [`Temps`].
+fn emit_laned(eq: &Equations, laned: &crate::lanes::Laned) -> (TokenStream, Vec<TokenStream>) {
+    let m = &eq.model;
+    let (tape, n) = (&laned.tape, laned.lanes);
+    let member = laned.member_of();
+    let nf = laned.families.len();
+    let scalar_ops = tape
+        .ops
+        .iter()
+        .enumerate()
+        .filter(|(i, op)| member[*i].is_none() && !matches!(op, Op::Const(_) | Op::Sym(_)))
+        .count();
+    let mut temps = Temps::new(scalar_ops, "tmp");
+    let mut body = temps.declare();
+    // vectors of four lanes a family
+    let c = n.div_ceil(4);
+    let nv = nf * c;
+    body.extend(quote!(let mut ln = [::eom::__private::Lanes::default(); #nv];));
+    let mut val: Vec<TokenStream> = vec![TokenStream::new(); tape.ops.len()];
+    let mut skip_to = 0usize;
+    for (i, op) in tape.ops.iter().enumerate() {
+        if i < skip_to {
+            continue;
+        }
+        if let Some((f, b)) = member[i] {
+            debug_assert_eq!(b, 0, "a family starts at its lane 0");
+            let vector = |f: usize, b: usize| f * c + b / 4;
+            for b in 0..n {
+                let (v, l) = (vector(f, b), b % 4);
+                val[i + b] = quote!(ln[#v].lane(#l));
+            }
+            skip_to = i + n;
+            let cosines = match op {
+                Op::Fn(Func::Sin, _) => member.get(i + n).copied().flatten().filter(|&(g, _)| {
+                    (0..n).all(|b| tape.ops[i + n + b] == Op::Fn(Func::Cos, tape.ops[i + b].operands()[0]))
+                        && g == f + 1
+                }),
+                _ => None,
+            };
+            for k in 0..c {
+                let v = vector(f, 4 * k);
+                // the family's operands: a laned operand (of lane 0) stands for its family
+                let arg = |x: usize| -> (TokenStream, bool) {
+                    match member[x] {
+                        Some((g, _)) => {
+                            let w = vector(g, 4 * k);
+                            (quote!(ln[#w]), true)
+                        }
+                        None => (val[x].clone(), false),
+                    }
+                };
+                let stmt = match (op, cosines) {
+                    (Op::Sym(_), _) => {
+                        // lanes beyond the family repeat its first members
+                        let loads = (0..4).map(|l| match tape.ops[i + (4 * k + l) % n] {
+                            Op::Sym(s) => symbol_load(m, s),
+                            _ => unreachable!("a family of loads"),
+                        });
+                        quote!(ln[#v] = ::eom::__private::Lanes::gather([#(#loads),*]);)
+                    }
+                    (Op::Fn(_, a), Some((g, _))) => {
+                        // and the cosine family of the same argument, which follows
+                        let (x, _) = arg(*a);
+                        let w = vector(g, 4 * k);
+                        quote!({ let (s, c) = ::eom::__private::sin_cos_lanes(#x); ln[#v] = s; ln[#w] = c; })
+                    }
+                    _ => {
+                        let e = op_expr(op, &arg, true);
+                        quote!(ln[#v] = #e;)
+                    }
+                };
+                body.extend(stmt);
+            }
+            if let Some((g, _)) = cosines {
+                for b in 0..n {
+                    let (v, l) = (vector(g, b), b % 4);
+                    val[i + n + b] = quote!(ln[#v].lane(#l));
+                }
+                skip_to = i + 2 * n;
+            }
+            continue;
+        }
+        match op {
+            Op::Const(c) => val[i] = lit(*c),
+            Op::Sym(s) => val[i] = symbol_load(m, *s),
+            Op::Fn(f, a)
+                if matches!(f, Func::Sin | Func::Cos)
+                    && member.get(i + 1) == Some(&None)
+                    && matches!(tape.ops.get(i + 1), Some(Op::Fn(g, b)) if b == a && *g != *f && matches!(g, Func::Sin | Func::Cos)) =>
+            {
+                // one call for both (eom_tape::trig::sin_cos), out of line
+                let (v, w) = (format_ident!("v{}", i), format_ident!("v{}", i + 1));
+                let x = &val[*a];
+                let (stmt, [sv, cv]) = temps.bind_pair([&v, &w], quote!(::eom::__private::sin_cos(#x)));
+                body.extend(stmt);
+                let (first, second) = if *f == Func::Sin { (sv, cv) } else { (cv, sv) };
+                val[i] = first;
+                val[i + 1] = second;
+                skip_to = i + 2;
+            }
+            _ => {
+                let e = op_expr(op, &|x| (val[x].clone(), false), false);
+                let (stmt, value) = temps.bind(&format_ident!("v{}", i), e);
+                body.extend(stmt);
+                val[i] = value;
+            }
+        }
+    }
+    let outs = tape.outputs.iter().map(|&i| val[i].clone()).collect();
+    (body, outs)
+}
+
+/// The expression of an arithmetic operation (not a constant or a load)
+/// whose operand slot `x` reads `arg(x)`: its expression, and whether it
+/// is laned (an `eom_tape::lanes::Lanes` of [`emit_laned`]; `lanes` for
+/// an operation of a lane family). The same tokens serve both: the lanes'
+/// operators take a scalar on either side, and what has no operator (a
+/// call, a power other than the square) maps each lane through the scalar
+/// expression.
+fn op_expr(op: &Op, arg: &dyn Fn(usize) -> (TokenStream, bool), lanes: bool) -> TokenStream {
+    let val = |x: &usize| arg(*x).0;
+    // a call `f(x)` of one operand, lane by lane where it is laned
+    let call1 = |x: usize, f: &dyn Fn(&TokenStream) -> TokenStream| -> TokenStream {
+        let (e, laned) = arg(x);
+        if laned {
+            let y = quote!(y);
+            let body = f(&y);
+            quote!(#e.map(|y: f64| #body))
+        } else {
+            f(&e)
+        }
+    };
+    let call2 = |a: usize, b: usize, f: &dyn Fn(&TokenStream, &TokenStream) -> TokenStream| -> TokenStream {
+        let ((ea, la), (eb, lb)) = (arg(a), arg(b));
+        if la || lb {
+            let splat = |e: TokenStream, l: bool| if l { e } else { quote!(::eom::__private::Lanes::splat(#e)) };
+            let (ya, yb) = (quote!(ya), quote!(yb));
+            let body = f(&ya, &yb);
+            let (ea, eb) = (splat(ea, la), splat(eb, lb));
+            quote!(#ea.zip_map(#eb, |ya: f64, yb: f64| #body))
+        } else {
+            f(&ea, &eb)
+        }
+    };
+    match op {
+        Op::Add(c0, ts) if ts.len() > LONG_SUM => {
+            // Long sums as statements: a chain `a + b + ...` of thousands of
+            // terms nests deeply enough to overflow rustc's stack.
+            let init = lit(*c0);
+            let steps = ts.iter().map(|(c, x)| {
+                let x = &val(x);
+                match *c {
+                    1.0 => quote!(s += #x;),
+                    -1.0 => quote!(s -= #x;),
+                    c => {
+                        let l = lit(c);
+                        quote!(s += #l * #x;)
+                    }
+                }
+            });
+            if lanes {
+                quote!({ let mut s = ::eom::__private::Lanes::splat(#init); #(#steps)* s })
+            } else {
+                quote!({ let mut s: f64 = #init; #(#steps)* s })
+            }
+        }
+        Op::Add(c0, ts) => {
+            let mut e = if *c0 == 0.0 { TokenStream::new() } else { lit(*c0) };
+            for (k, (c, x)) in ts.iter().enumerate() {
+                let x = &val(x);
+                let first = e.is_empty() && k == 0;
+                e = match (*c, first) {
+                    (1.0, true) => quote!(#x),
+                    (-1.0, true) => quote!(-#x),
+                    (c, true) => {
+                        let l = lit(c);
+                        quote!(#l * #x)
+                    }
+                    (1.0, false) => quote!(#e + #x),
+                    (-1.0, false) => quote!(#e - #x),
+                    (c, false) if c < 0.0 => {
+                        let l = lit(-c);
+                        quote!(#e - #l * #x)
+                    }
+                    (c, false) => {
+                        let l = lit(c);
+                        quote!(#e + #l * #x)
+                    }
+                };
+            }
+            e
+        }
+        Op::Mul(c, fs) => {
+            let mut num: Vec<TokenStream> = Vec::new();
+            let mut den: Vec<TokenStream> = Vec::new();
+            for (x, k) in fs {
+                let (x, laned) = arg(*x);
+                let (neg, k) = if k.is_negative() { (true, k.neg()) } else { (false, *k) };
+                let f = match k.as_int() {
+                    Some(1 | 2) => power(&x, k),
+                    _ if laned => {
+                        let y = quote!(y);
+                        let p = power(&y, k);
+                        quote!(#x.map(|y: f64| #p))
+                    }
+                    _ => power(&x, k),
+                };
+                if neg { den.push(f) } else { num.push(f) }
+            }
+            let mut e = match num.split_first() {
+                None => lit(c.abs()),
+                Some((first, rest)) => {
+                    let mut e = quote!(#first);
+                    for f in rest {
+                        e = quote!(#e * #f);
+                    }
+                    if c.abs() != 1.0 {
+                        let l = lit(c.abs());
+                        e = quote!(#l * #e);
+                    }
+                    e
+                }
+            };
+            if !den.is_empty() {
+                let mut d = den[0].clone();
+                for f in &den[1..] {
+                    d = quote!(#d * #f);
+                }
+                e = if den.len() == 1 { quote!(#e / #d) } else { quote!(#e / (#d)) };
+            }
+            if *c < 0.0 { quote!(-(#e)) } else { e }
+        }
+        Op::Pow(a, b) => call2(*a, *b, &|a, b| quote!(f64::powf(#a, #b))),
+        Op::Fn(f, a) => {
+            let name = format_ident!("{}", f.name());
+            match f {
+                // eom's kernel for small angles (eom_tape::trig), as the interpreter
+                Func::Sin | Func::Cos => call1(*a, &|a| quote!(::eom::__private::#name(#a))),
+                _ => call1(*a, &|a| quote!(f64::#name(#a))),
+            }
+        }
+        Op::Atan2(a, b) => call2(*a, *b, &|a, b| quote!(f64::atan2(#a, #b))),
+        Op::Const(_) | Op::Sym(_) => unreachable!("loads have no expression"),
+    }
 }
 
 /// The most angles of one `sin_cos_array` call. Measured with batches of

@@ -21,6 +21,7 @@ pub mod expr;
 pub mod factor;
 pub mod hamel;
 pub mod lagrange;
+pub mod lanes;
 pub mod lex;
 pub mod linearize;
 pub mod model;

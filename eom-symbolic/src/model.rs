@@ -26,6 +26,9 @@ pub struct Family {
     pub dims: Vec<usize>,
     /// Lower bound of each index range (values are `lo..lo+dim`).
     pub lows: Vec<i64>,
+    /// The index variable of each dimension, as declared (`ms[j, k]`:
+    /// `j`, `k`).
+    pub indices: Vec<String>,
     /// First flat element in the table the family belongs to.
     pub start: usize,
     /// Declaration position.
@@ -414,6 +417,7 @@ impl<'a> Elab<'a> {
                 name: d.name.text.clone(),
                 dims,
                 lows,
+                indices: d.indices.iter().map(|ix| ix.text.clone()).collect(),
                 start: table.elements.len(),
                 loc: d.name.loc.clone(),
                 varying: d.varying,

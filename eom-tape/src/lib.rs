@@ -7,6 +7,7 @@
 //! tapes without linking the engine.
 
 pub mod func;
+pub mod lanes;
 pub mod num;
 pub mod program;
 pub mod tape;
