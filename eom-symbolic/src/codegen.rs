@@ -1271,13 +1271,15 @@ mod tests {
         );
     }
 
-    /// The launcher's evaluation calls `sin_cos` once for each of its 12
-    /// slosh angles and nothing else trigonometric (a large tape: no
-    /// batches).
+    /// The launcher's evaluation takes the sines and cosines of its 12
+    /// slosh angles as lane families of its three modes (`psi_z[j, k]` and
+    /// `psi_y[j, k]` of each tank `j`), one vector of four lanes each: four
+    /// calls of `sin_cos_lanes`, no scalar call, nothing else trigonometric.
     #[test]
-    fn the_launcher_calls_sin_cos_once_an_angle() {
+    fn the_launcher_takes_its_angles_in_lanes() {
         let dynamics = function("models/launcher.eom", false, "dynamics");
-        assert_eq!(dynamics.matches("sin_cos").count(), 12);
+        assert_eq!(dynamics.matches("sin_cos_lanes (").count(), 4);
+        assert_eq!(dynamics.matches("sin_cos (").count(), 0);
         assert!(!dynamics.contains("sin_cos_array"));
         assert!(!dynamics.contains("f64 :: sin") && !dynamics.contains("f64 :: cos"));
     }

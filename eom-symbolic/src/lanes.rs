@@ -17,7 +17,11 @@
 //!
 //! Each lane's operation is the scalar tape's, operand for operand, so the
 //! laned evaluation gives the tape's values bit for bit. `S` is the set
-//! whose families hold the most arithmetic (at least [`MIN_SHARE`] of it).
+//! whose families save the most arithmetic in vectors of four lanes (at
+//! least [`MIN_SHARE`] of it). For the launcher (7 234 operations' worth)
+//! that is its slosh modes `{k}`, three lanes, one vector a tank: 5 127 in
+//! families, 3 418 saved; its bobs `{j, k}`, six lanes in two vectors,
+//! would save 3 288, its tanks `{j}`, two lanes in half a vector, 2 592.
 
 use crate::expr::SymKind;
 use crate::model::{Family, Model, Table};
@@ -27,8 +31,10 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 /// The least share of a tape's arithmetic (its multiplications, additions
-/// and function calls, [`weight`]) that lane families must hold for the
-/// tape to be laned: below it the scalar tape is kept.
+/// and function calls, [`weight`]) that lane families must save for the
+/// tape to be laned (a family of `n` lanes in `⌈n/4⌉` vectors of four
+/// saves `1 − ⌈n/4⌉/n` of its members' arithmetic): below it the scalar
+/// tape is kept.
 pub const MIN_SHARE: f64 = 0.25;
 
 /// A tape arranged for lanes: its operations reordered so that each
@@ -75,19 +81,20 @@ pub fn weight(op: &Op) -> usize {
 
 /// The tape of `model` arranged in lane families (see the module's
 /// documentation), or `None` where no set of index variables gives
-/// families holding [`MIN_SHARE`] of its arithmetic.
+/// families saving [`MIN_SHARE`] of its arithmetic.
 pub fn arrange(model: &Model, tape: &Tape) -> Option<Laned> {
     let total: usize = tape.ops.iter().map(weight).sum();
-    let mut best: Option<(usize, usize, Vec<Vec<usize>>)> = None;
+    let mut best: Option<(f64, usize, Vec<Vec<usize>>)> = None;
     for set in index_sets(model) {
         let Some((lanes, fams)) = families(model, tape, &set) else { continue };
         let held: usize = fams.iter().flatten().map(|&i| weight(&tape.ops[i])).sum();
-        if best.as_ref().is_none_or(|b| held > b.0) {
-            best = Some((held, lanes, fams));
+        let saved = held as f64 * (1.0 - lanes.div_ceil(4) as f64 / lanes as f64);
+        if best.as_ref().is_none_or(|b| saved > b.0) {
+            best = Some((saved, lanes, fams));
         }
     }
-    let (held, lanes, fams) = best?;
-    if (held as f64) < MIN_SHARE * total as f64 {
+    let (saved, lanes, fams) = best?;
+    if saved < MIN_SHARE * total as f64 {
         return None;
     }
     order(tape, lanes, fams)
@@ -396,6 +403,17 @@ mod tests {
             a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
             b.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
         );
+    }
+
+    /// The launcher's lanes are its three slosh modes `k` (a family for
+    /// each tank), not its six bobs `[j, k]` (as many vectors, fewer
+    /// operations in families), its two tanks or its two bending modes.
+    #[test]
+    fn the_launchers_lanes_are_its_modes() {
+        let file = format!("{}/../models/launcher.eom", env!("CARGO_MANIFEST_DIR"));
+        let src = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let (_, _, l) = laned(&src);
+        assert_eq!(l.map(|l| l.lanes), Some(3));
     }
 
     /// A chain couples each link to the next: the links' operations are

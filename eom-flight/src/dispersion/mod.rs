@@ -42,7 +42,6 @@ use crate::guidance::Steering;
 use crate::scenario::{Case, Scenario};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use shard::Shard;
 use spec::{Dispersions, Distribution1};
@@ -328,23 +327,52 @@ pub fn disperse(
     let meta = campaign.metadata();
     let cdir = out.join("chunks");
     std::fs::create_dir_all(&cdir).map_err(io(&cdir))?;
-    for (a, b) in blocks(first, end).filter(|k| !on_disk.contains(k)) {
-        let rows: Vec<Row> = pool.install(|| {
-            (a..b)
-                .into_par_iter()
-                .map(|i| {
-                    let r = p.run_one(seed, i);
-                    use std::sync::atomic::Ordering::Relaxed;
-                    if r.status != Status::Ok {
-                        fails.fetch_add(1, Relaxed);
-                    }
-                    let n = counts.fetch_add(1, Relaxed) + 1;
-                    progress(n, fails.load(Relaxed), total);
-                    r
-                })
-                .collect()
-        });
-        table::write(&cdir.join(chunk_name(a, b)), &layout, &rows, &meta)?;
+    // The blocks to fly, their runs in order: each worker takes the next
+    // run, and the one that completes a block writes it, while the others
+    // fly on (a barrier at each block's end left a core idle for the rest
+    // of the block's last run: 3.8 % of a 2-core campaign's time). The
+    // runs in flight are the next few of the list, so an interruption loses
+    // the blocks they belong to, one or two.
+    let todo: Vec<(u64, u64)> = blocks(first, end).filter(|k| !on_disk.contains(k)).collect();
+    let runs: Vec<(usize, u64)> =
+        todo.iter().enumerate().flat_map(|(k, &(a, b))| (a..b).map(move |i| (k, i))).collect();
+    let pending: Vec<std::sync::Mutex<Vec<Option<Row>>>> =
+        todo.iter().map(|&(a, b)| std::sync::Mutex::new(vec![None; (b - a) as usize])).collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let failure: std::sync::Mutex<Option<FlyError>> = std::sync::Mutex::new(None);
+    pool.broadcast(|_| {
+        use std::sync::atomic::Ordering::Relaxed;
+        loop {
+            let k = next.fetch_add(1, Relaxed);
+            let Some(&(block, i)) = runs.get(k) else { break };
+            if failure.lock().map_or(true, |f| f.is_some()) {
+                break;
+            }
+            let r = p.run_one(seed, i);
+            if r.status != Status::Ok {
+                fails.fetch_add(1, Relaxed);
+            }
+            let n = counts.fetch_add(1, Relaxed) + 1;
+            progress(n, fails.load(Relaxed), total);
+            let (a, b) = todo[block];
+            let whole = {
+                let Ok(mut rows) = pending[block].lock() else { break };
+                rows[(i - a) as usize] = Some(r);
+                if rows.iter().all(Option::is_some) { Some(std::mem::take(&mut *rows)) } else { None }
+            };
+            if let Some(rows) = whole {
+                let rows: Vec<Row> = rows.into_iter().flatten().collect();
+                if let Err(e) = table::write(&cdir.join(chunk_name(a, b)), &layout, &rows, &meta)
+                    && let Ok(mut f) = failure.lock()
+                {
+                    f.get_or_insert(e);
+                }
+            }
+        }
+    });
+    let failed = failure.into_inner().map_err(|_| bad_out(out, "a worker stopped while writing a chunk".into()))?;
+    if let Some(e) = failed {
+        return Err(e);
     }
     let statistics = if shard.count == 1 { Some(finish(out, &campaign, &[out.to_path_buf()])?) } else { None };
     Ok(Report { campaign, flown: total, skipped, statistics })
