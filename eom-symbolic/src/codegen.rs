@@ -812,7 +812,8 @@ fn emit_laned(eq: &Equations, laned: &crate::lanes::Laned) -> (TokenStream, Vec<
                 // the family's operands: a laned operand (of lane 0) stands for its family
                 let arg = |x: usize| -> (TokenStream, bool) {
                     match member[x] {
-                        Some((g, _)) => {
+                        Some((g, lane)) => {
+                            debug_assert_eq!(lane, 0, "lane 0 reads lane 0 of its operands' families");
                             let w = vector(g, 4 * k);
                             (quote!(ln[#w]), true)
                         }
