@@ -92,7 +92,15 @@ fn register_font() {
 fn range(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     let (x0, x1) = panel.x_range.unwrap_or_else(|| {
         let xs = panel.series.iter().flat_map(|s| s.x.iter().copied());
-        xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)))
+        let (a, b) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        // a scatter's markers at the extremes (a discrete draw's first and
+        // last option) would be cut in half by the frame: pad as y is padded
+        if panel.series.iter().any(|s| s.shade.is_some()) && a.is_finite() && b.is_finite() {
+            let pad = ((b - a) * 0.04).max(1e-12 + 1e-9 * a.abs().max(b.abs()));
+            (a - pad, b + pad)
+        } else {
+            (a, b)
+        }
     });
     let (mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY);
     for s in &panel.series {
@@ -192,7 +200,14 @@ fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
         for (i, s) in panel.series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
             let y = top + 24 * i as i32;
-            legend.draw(&PathElement::new(vec![(4, y), (30, y)], color.stroke_width(3))).map_err(|e| e.to_string())?;
+            if s.shade.is_some() {
+                // a scatter's key is its marker, not a line
+                legend.draw(&Circle::new((17, y), 4, color.filled())).map_err(|e| e.to_string())?;
+            } else {
+                legend
+                    .draw(&PathElement::new(vec![(4, y), (30, y)], color.stroke_width(3)))
+                    .map_err(|e| e.to_string())?;
+            }
             legend
                 .draw(&Text::new(s.label.clone(), (36, y - 8), ("sans-serif", 14).into_font()))
                 .map_err(|e| e.to_string())?;
@@ -450,4 +465,26 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
         figure(dir, "sweep_damping", &[a, b])?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel(shade: bool, x: &[f64]) -> Panel<'_> {
+        let series =
+            vec![Series { label: "runs".into(), x, y: vec![1.0; x.len()], shade: shade.then(|| vec![0.0; x.len()]) }];
+        Panel { title: String::new(), x_label: "", y_label: "", x_range: None, series, markers: false, log_x: false }
+    }
+
+    #[test]
+    fn a_scatter_keeps_its_extreme_markers_inside_the_frame() {
+        // a discrete draw among options 0..3: 4 % of the span, 0.12, each side
+        let x = [0.0, 1.0, 2.0, 3.0, 3.0, 0.0];
+        let ((x0, x1), _) = range(&panel(true, &x));
+        assert!((x0 + 0.12).abs() < 1e-12 && (x1 - 3.12).abs() < 1e-12, "{x0} {x1}");
+        // a history starts and ends at the frame
+        let ((x0, x1), _) = range(&panel(false, &x));
+        assert_eq!((x0, x1), (0.0, 3.0));
+    }
 }
