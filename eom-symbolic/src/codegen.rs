@@ -218,14 +218,17 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
     });
     // the evaluation's statements, cut after M's last entry for the fused
     // `accelerations` (one pass for both functions)
-    let (head, tail, mut outs) = emit_tape_cut(eq, &tape, nv * nv);
-    let mut body = quote!(#head #tail);
-    // a large tape's repeated operations side by side (crate::lanes)
-    if tape.op_count() > INLINE_OPS
-        && let Some(laned) = crate::lanes::arrange(m, &pair_sin_cos(&tape))
-    {
-        (body, outs) = emit_laned(eq, &laned);
-    }
+    // (a large tape's repeated operations side by side, crate::lanes; it
+    // has no fused `accelerations`, so no cut)
+    let laned = if tape.op_count() > INLINE_OPS { crate::lanes::arrange(m, &pair_sin_cos(&tape)) } else { None };
+    let (head, tail, outs) = match &laned {
+        Some(laned) => {
+            let (body, outs) = emit_laned(eq, laned);
+            (body, TokenStream::new(), outs)
+        }
+        None => emit_tape_cut(eq, &tape, nv * nv),
+    };
+    let body = quote!(#head #tail);
     let inline = if tape.op_count() <= INLINE_OPS { quote!(#[inline]) } else { quote!() };
     let pr = quote!(::eom::__private);
     let args = point_args(eq);
@@ -723,16 +726,9 @@ fn emit_tape_cut(eq: &Equations, tape: &Tape, cut: usize) -> (TokenStream, Token
             continue;
         }
         let v = format_ident!("v{}", i);
-        if let (Op::Fn(f, a), Some(Op::Fn(g, b))) = (op, tape.ops.get(i + 1))
-            && a == b
-            && matches!((f, g), (Func::Sin, Func::Cos) | (Func::Cos, Func::Sin))
-        {
-            // one call for both (eom_tape::trig::sin_cos), out of line
-            let x = &val[*a];
-            let w = format_ident!("v{}", i + 1);
-            let (stmt, [sv, cv]) = temps.bind_pair([&v, &w], quote!(::eom::__private::sin_cos(#x)));
+        if let Some(a) = sin_cos_pair(tape, i) {
+            let (stmt, [first, second]) = emit_sin_cos(&mut temps, tape, i, &val[a]);
             body.extend(stmt);
-            let (first, second) = if *f == Func::Sin { (sv, cv) } else { (cv, sv) };
             val.push(first);
             val.push(second);
             skip = true;
@@ -854,17 +850,9 @@ fn emit_laned(eq: &Equations, laned: &crate::lanes::Laned) -> (TokenStream, Vec<
         match op {
             Op::Const(c) => val[i] = lit(*c),
             Op::Sym(s) => val[i] = symbol_load(m, *s),
-            Op::Fn(f, a)
-                if matches!(f, Func::Sin | Func::Cos)
-                    && member.get(i + 1) == Some(&None)
-                    && matches!(tape.ops.get(i + 1), Some(Op::Fn(g, b)) if b == a && *g != *f && matches!(g, Func::Sin | Func::Cos)) =>
-            {
-                // one call for both (eom_tape::trig::sin_cos), out of line
-                let (v, w) = (format_ident!("v{}", i), format_ident!("v{}", i + 1));
-                let x = &val[*a];
-                let (stmt, [sv, cv]) = temps.bind_pair([&v, &w], quote!(::eom::__private::sin_cos(#x)));
+            Op::Fn(_, a) if member.get(i + 1) == Some(&None) && sin_cos_pair(tape, i).is_some() => {
+                let (stmt, [first, second]) = emit_sin_cos(&mut temps, tape, i, &val[*a]);
                 body.extend(stmt);
-                let (first, second) = if *f == Func::Sin { (sv, cv) } else { (cv, sv) };
                 val[i] = first;
                 val[i + 1] = second;
                 skip_to = i + 2;
@@ -879,6 +867,27 @@ fn emit_laned(eq: &Equations, laned: &crate::lanes::Laned) -> (TokenStream, Vec<
     }
     let outs = tape.outputs.iter().map(|&i| val[i].clone()).collect();
     (body, outs)
+}
+
+/// The argument's slot where slots `i` and `i + 1` of `tape` are the sine
+/// and cosine (either order) of one argument, for one call of both.
+fn sin_cos_pair(tape: &Tape, i: usize) -> Option<usize> {
+    match (tape.ops.get(i)?, tape.ops.get(i + 1)?) {
+        (Op::Fn(f, a), Op::Fn(g, b)) if a == b && matches!((f, g), (Func::Sin, Func::Cos) | (Func::Cos, Func::Sin)) => {
+            Some(*a)
+        }
+        _ => None,
+    }
+}
+
+/// One call of `eom_tape::trig::sin_cos` (out of line) of `x` for the
+/// pair at slots `i`, `i + 1` ([`sin_cos_pair`]): its statement and the
+/// two values in the slots' order.
+fn emit_sin_cos(temps: &mut Temps, tape: &Tape, i: usize, x: &TokenStream) -> (TokenStream, [TokenStream; 2]) {
+    let (v, w) = (format_ident!("v{}", i), format_ident!("v{}", i + 1));
+    let (stmt, [sv, cv]) = temps.bind_pair([&v, &w], quote!(::eom::__private::sin_cos(#x)));
+    let sine_first = matches!(tape.ops[i], Op::Fn(Func::Sin, _));
+    (stmt, if sine_first { [sv, cv] } else { [cv, sv] })
 }
 
 /// The expression of an arithmetic operation (not a constant or a load)
