@@ -330,7 +330,9 @@ pub fn disperse(
     // The blocks to fly, their runs in order: each worker takes the next
     // run, and the one that completes a block writes it, while the others
     // fly on (a barrier at each block's end left a core idle for the rest
-    // of the block's last run: 3.8 % of a 2-core campaign's time). The
+    // of the block's last run: of a 640-run campaign on 2 cores, 1.1-1.3 %
+    // of the time idle with the barrier, 0.5-0.6 % without, /proc/stat;
+    // an earlier measurement the same day read 3.8 %). The
     // runs in flight are the next few of the list, so an interruption loses
     // the blocks they belong to, one or two.
     let todo: Vec<(u64, u64)> = blocks(first, end).filter(|k| !on_disk.contains(k)).collect();
