@@ -7,8 +7,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use eom_flight::PAPER_SCENARIO;
-use eom_flight::dispersion::prepare;
 use eom_flight::scenario::Scenario;
+use eom_studies::dispersion::prepare;
 use rayon::prelude::*;
 use std::hint::black_box;
 

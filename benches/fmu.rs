@@ -3,7 +3,7 @@
 //! state (`models/states/launcher.json`), ns per call.
 //!
 //! * `fmu_tape`: the generic evaluator of the FMU binary (the tape
-//!   interpreted, dense Cholesky), [`eom_fmu::model::TapeModel::derivatives`];
+//!   interpreted, dense Cholesky), [`eom_runtime::TapeModel::derivatives`];
 //! * `fmu_call`: the same through the instance, as `fmi3GetContinuousStateDerivatives`
 //!   and `fmi2GetDerivatives` run it (a copy of the symbol vector per call);
 //! * `compiled`: the macro's code for the same model and point,
@@ -14,7 +14,7 @@ use eom::Model;
 use eom::flight::launcher::{Launcher, LauncherInputs, LauncherParameters, LauncherRates};
 use eom::interp::Interpreter;
 use eom_fmu::instance::{Instance, Kind};
-use eom_fmu::model::TapeModel;
+use eom_fmu::model::FmuModel;
 use nalgebra::SVector;
 use std::hint::black_box;
 
@@ -25,7 +25,7 @@ fn fmu(c: &mut Criterion) {
     let point = eom::state::parse_state(&it.eq, &text).expect("state");
     let ex = eom::fmu::exported(&it.eq, &point, 1e-9, eom::fmu::Integrator::Dopri5).expect("export");
     let tape = eom::symbolic::tape::Tape::from_text(&ex.tape_text, ex.desc.symbols).expect("tape");
-    let model = TapeModel::new(ex.desc, tape).expect("model");
+    let model = FmuModel::new(ex.desc, tape).expect("model");
     let mut syms = model.start_symbols();
     let x = model.start_state();
     model.load_state(&mut syms, point.t, &x);

@@ -14,7 +14,7 @@ use eom_flight::PAPER_SCENARIO;
 use eom_flight::run::steering;
 use eom_flight::scenario::Scenario;
 use eom_flight::sim::Flight;
-use eom_flight::stability::{analyse, configurations, nominal, run};
+use eom_studies::stability::{analyse, configurations, nominal, run};
 use std::hint::black_box;
 
 fn stability(c: &mut Criterion) {
@@ -47,7 +47,7 @@ fn stability(c: &mut Criterion) {
     });
     g.bench_function("linearize", |b| {
         b.iter(|| {
-            eom_flight::stability::linearize::linearize(&flight, 74.0, black_box(&states[73]))
+            eom_studies::stability::linearize::linearize(&flight, 74.0, black_box(&states[73]))
                 .map(|l| l.closed[(30, 30)])
         })
     });

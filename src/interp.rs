@@ -1,23 +1,21 @@
-//! The interpreter: the derived equations evaluated from their tape,
+//! The interpreter: a model file derived at run time and evaluated from
+//! its tape by the runtime's tape evaluator ([`eom_runtime::TapeModel`]),
 //! without compiling Rust. `eom eval` and `eom simulate` use it; it goes
 //! through the same derivation as the macro, so both agree.
 
 use crate::state::{Point, nest, velocity_table};
-use eom_runtime::{Energy, EvalError, System, groups_drifted, kinematic_check, normalize_groups, solve_spd, taylor};
-use eom_symbolic::equations::{Equations, split_outputs};
+use eom_runtime::{Energy, EvalError, TapeLayout, TapeModel, TapeSystem, kinematic_check, solve_spd};
+use eom_symbolic::equations::Equations;
 use eom_symbolic::error::Errors;
-use eom_symbolic::expr::SymId;
 use eom_symbolic::tape::Program;
 use nalgebra::{DMatrix, DVector};
 use serde_json::{Value, json};
-use std::cell::RefCell;
 
 /// Derived equations with their tape, laid out for evaluation.
 pub struct Interpreter {
     /// The derivation.
     pub eq: Equations,
-    program: Program,
-    work: RefCell<Vec<f64>>,
+    model: TapeModel,
 }
 
 /// The equations evaluated at one point.
@@ -41,24 +39,45 @@ impl Interpreter {
         Ok(Interpreter::new(eom_symbolic::equations::derive_text(src)?))
     }
 
-    /// Wraps derived equations.
+    /// Wraps derived equations: their tape with the layout of their model
+    /// (time, the state's symbols, unit-norm groups, the time-varying
+    /// parameters with their rates).
     pub fn new(eq: Equations) -> Interpreter {
-        let program = eq.tape().program();
-        Interpreter { eq, program, work: RefCell::new(Vec::new()) }
+        let m = &eq.model;
+        let p = eq.pool();
+        let states: Vec<u32> =
+            m.coords.elements.iter().map(|c| c.sym.0).chain(m.velocities.iter().map(|v| v.sym.0)).collect();
+        let layout = TapeLayout {
+            symbols: p.symbols().len(),
+            time: m.time.0,
+            state_names: states.iter().map(|&s| p.symbol(eom_symbolic::expr::SymId(s)).name.clone()).collect(),
+            nq: m.coords.elements.len(),
+            states,
+            norm_groups: eq.norm_groups.clone(),
+            taylor: m
+                .params
+                .elements
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| !m.param_rates[*k].is_empty())
+                .map(|(k, e)| std::iter::once(e.sym.0).chain(m.param_rates[k].iter().map(|r| r.0)).collect())
+                .collect(),
+        };
+        // a derivation's own tape always fits its own layout
+        let model = TapeModel::new(layout, eq.tape()).unwrap_or_else(|e| unreachable!("a derivation's tape: {e}"));
+        Interpreter { eq, model }
     }
 
     /// Evaluates at a point given by symbol values.
     pub fn evaluate(&self, values: &[f64]) -> Evaluation {
-        let (nq, nv) = (self.eq.nq(), self.eq.nv());
-        let out = self.program.eval(values, &mut self.work.borrow_mut());
-        let v = split_outputs(&out, nq, nv);
-        Evaluation {
+        let nv = self.eq.nv();
+        self.model.with_values(values, |v| Evaluation {
             mass: DMatrix::from_row_slice(nv, nv, v.mass),
             forces: DVector::from_column_slice(v.forces),
             rates: DVector::from_column_slice(v.rates),
             energy: Energy { kinetic: v.kinetic, potential: v.potential, dissipation: v.dissipation },
             margin: v.margin,
-        }
+        })
     }
 
     /// The `eom eval` output for a point (see the model-language spec).
@@ -91,19 +110,8 @@ impl Interpreter {
     /// A first-order system with parameters and inputs held at the values of
     /// `point`. Time-varying parameters follow the Taylor polynomial of
     /// their given value and rates about the point's time.
-    pub fn system(&self, point: &Point) -> InterpSystem<'_> {
-        let m = &self.eq.model;
-        let coords: Vec<SymId> = m.coords.elements.iter().map(|c| c.sym).collect();
-        let vels: Vec<SymId> = m.velocities.iter().map(|v| v.sym).collect();
-        let taylor: Vec<(SymId, Vec<SymId>)> = m
-            .params
-            .elements
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| !m.param_rates[*k].is_empty())
-            .map(|(k, e)| (e.sym, m.param_rates[k].clone()))
-            .collect();
-        InterpSystem { interp: self, base: point.values.clone(), t0: point.t, coords, vels, taylor, time: m.time }
+    pub fn system(&self, point: &Point) -> TapeSystem<'_> {
+        TapeSystem::new(&self.model, point.values.clone(), point.t)
     }
 }
 
@@ -165,86 +173,5 @@ impl Linearizer {
             }
         }
         Ok((ja, jb))
-    }
-}
-
-/// An interpreted model as a [`System`].
-pub struct InterpSystem<'a> {
-    interp: &'a Interpreter,
-    base: Vec<f64>,
-    t0: f64,
-    coords: Vec<SymId>,
-    vels: Vec<SymId>,
-    taylor: Vec<(SymId, Vec<SymId>)>,
-    time: SymId,
-}
-
-impl InterpSystem<'_> {
-    fn groups(&self) -> Vec<&[usize]> {
-        self.interp.eq.norm_groups.iter().map(Vec::as_slice).collect()
-    }
-
-    fn values(&self, t: f64, x: &[f64]) -> Vec<f64> {
-        let mut v = self.base.clone();
-        v[self.time.0 as usize] = t;
-        let nq = self.coords.len();
-        // unit-norm groups evaluated normalized (as compiled models are)
-        let mut q = x[..nq].to_vec();
-        normalize_groups(&mut q, &self.groups());
-        for (i, s) in self.coords.iter().enumerate() {
-            v[s.0 as usize] = q[i];
-        }
-        for (i, s) in self.vels.iter().enumerate() {
-            v[s.0 as usize] = x[nq + i];
-        }
-        let dt = t - self.t0;
-        for (p, rates) in &self.taylor {
-            // value and rates of the polynomial with the given derivatives at t0
-            let series: Vec<f64> =
-                std::iter::once(self.base[p.0 as usize]).chain(rates.iter().map(|r| self.base[r.0 as usize])).collect();
-            let mut vals = vec![0.0; series.len()];
-            taylor(&series, dt, &mut vals);
-            v[p.0 as usize] = vals[0];
-            for (k, r) in rates.iter().enumerate() {
-                v[r.0 as usize] = vals[k + 1];
-            }
-        }
-        v
-    }
-}
-
-impl System for InterpSystem<'_> {
-    fn nq(&self) -> usize {
-        self.coords.len()
-    }
-    fn nv(&self) -> usize {
-        self.vels.len()
-    }
-    fn state_names(&self) -> Vec<String> {
-        let p = self.interp.eq.pool();
-        self.coords.iter().chain(self.vels.iter()).map(|s| p.symbol(*s).name.clone()).collect()
-    }
-    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
-        let ev = self.interp.evaluate(&self.values(t, x));
-        kinematic_check(ev.margin)?;
-        let a = solve_spd(ev.mass, &ev.forces)?;
-        let nq = self.coords.len();
-        dx[..nq].copy_from_slice(ev.rates.as_slice());
-        dx[nq..].copy_from_slice(a.as_slice());
-        Ok(())
-    }
-    fn energy(&self, t: f64, x: &[f64]) -> Result<Energy, EvalError> {
-        Ok(self.interp.evaluate(&self.values(t, x)).energy)
-    }
-    fn margin(&self, t: f64, x: &[f64]) -> Result<f64, EvalError> {
-        Ok(self.interp.evaluate(&self.values(t, x)).margin)
-    }
-    /// Past [`eom_runtime::DRIFT`] only, as for compiled models.
-    fn project(&self, x: &mut [f64]) -> bool {
-        let groups = self.groups();
-        groups_drifted(x, &groups) && normalize_groups(x, &groups)
-    }
-    fn output_state(&self, x: &mut [f64]) {
-        normalize_groups(x, &self.groups());
     }
 }

@@ -8,12 +8,9 @@
 
 mod common;
 
-mod cli;
+mod architecture;
 mod closed_forms;
-mod disperse_command;
 mod examples;
-mod fly_command;
-mod fmu_command;
 mod hamel;
 mod launcher;
 mod linearize;
@@ -21,5 +18,4 @@ mod paper_equations;
 mod physics;
 mod rigid_body_motion;
 mod stability_cart;
-mod stability_command;
 mod truncation;

@@ -15,9 +15,9 @@
 //! `X/F = (m_p l² s² + c_p s + m_p g l) / D₀(s)`,
 //! `D₀ = [(m_c+m_p) s² + c_c s][m_p l² s² + c_p s + m_p g l] − m_p² l² s⁴`.
 
-use eom::flight::stability::modes::eigen;
-use eom::flight::stability::plane::{Group, Plane, PlaneSystem};
-use eom::flight::stability::response::{LoopTransfer, grid, margins, response};
+use eom::studies::stability::modes::eigen;
+use eom::studies::stability::plane::{Group, Plane, PlaneSystem};
+use eom::studies::stability::response::{LoopTransfer, grid, margins, response};
 use nalgebra::{Complex, DMatrix, DVector, RowDVector, SVector};
 
 mod m {

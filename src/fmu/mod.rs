@@ -113,7 +113,7 @@ mod tests {
     use crate::interp::Interpreter;
     use crate::state::parse_state;
     use eom_fmu::instance::{Instance, Kind};
-    use eom_fmu::model::TapeModel;
+    use eom_fmu::model::FmuModel;
     use eom_symbolic::tape::Tape;
 
     fn instance(model: &str, state: &str, kind: Kind) -> Instance {
@@ -125,7 +125,7 @@ mod tests {
         let point = parse_state(&it.eq, state).unwrap_or_else(|e| panic!("{e}"));
         let ex = exported(&it.eq, &point, 1e-11, integrator).unwrap_or_else(|e| panic!("{e}"));
         let tape = Tape::from_text(&ex.tape_text, ex.desc.symbols).unwrap_or_else(|e| panic!("{e}"));
-        Instance::with_model("test", kind, TapeModel::new(ex.desc, tape).unwrap_or_else(|e| panic!("{e}")))
+        Instance::with_model("test", kind, FmuModel::new(ex.desc, tape).unwrap_or_else(|e| panic!("{e}")))
     }
 
     fn vr(i: &Instance, name: &str) -> u32 {

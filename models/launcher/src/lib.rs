@@ -12,7 +12,13 @@
 //! it, what uses the model.
 #![allow(missing_docs)]
 
-eom::model!(file = "../launcher.eom", linearize);
+// The generated code names the runtime as `::eom::__private`, the path the
+// `eom` facade re-exports; this crate lies below the facade, so the
+// runtime itself takes that name here (an `extern crate` alias enters the
+// extern prelude, where `::eom` resolves).
+extern crate eom_runtime as eom;
+
+eom_macros::model!(file = "../launcher.eom", linearize);
 
 /// The text of `models/launcher.eom`, the model compiled here (for the
 /// interpreter: `eom state` names its state files' keys after it).

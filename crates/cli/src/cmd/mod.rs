@@ -1,0 +1,64 @@
+//! The `eom` subcommands, one module each, and what they share: the
+//! failure type with its exit status, and reading model and state files.
+
+pub mod derive;
+pub mod disperse;
+pub mod eval;
+pub mod fly;
+pub mod fmu;
+pub mod simulate;
+pub mod stability;
+pub mod state;
+pub mod tank;
+
+use eom::interp::Interpreter;
+use std::path::Path;
+
+/// A failure and its exit status: 2 for bad input, 1 for a numerical failure.
+pub struct Fail(pub u8, pub String);
+
+/// Writes to stdout, ignoring a closed stdout (output piped into a pager
+/// or `head` that quit early is not an error of the command).
+pub fn emit(text: impl std::fmt::Display) {
+    use std::io::Write;
+    let _ = write!(std::io::stdout(), "{text}");
+}
+
+/// Reads and derives a model file (exit 2 naming `file:line:column`).
+pub fn load(model: &Path) -> Result<Interpreter, Fail> {
+    let src = std::fs::read_to_string(model)
+        .map_err(|e| Fail(2, format!("cannot read model file `{}`: {e}", model.display())))?;
+    Interpreter::from_text(&src).map_err(|e| Fail(2, e.with_file(&model.display().to_string())))
+}
+
+/// Refuses an `--out` that exists and is not a regular file (a device, a
+/// FIFO, a directory): exit 2.
+pub fn regular_out(path: &Path) -> Result<(), Fail> {
+    match std::fs::metadata(path) {
+        Ok(meta) if !meta.is_file() => {
+            Err(Fail(2, format!("--out `{}` exists and is not a regular file", path.display())))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Reads a text file (exit 2 naming it).
+pub fn read(path: &Path) -> Result<String, Fail> {
+    std::fs::read_to_string(path).map_err(|e| Fail(2, format!("cannot read `{}`: {e}", path.display())))
+}
+
+/// Reads and checks a scenario file, or the built-in paper scenario, with
+/// its `[dispersions]` table if it has one (exit 2 naming every bad key).
+pub fn scenario(path: Option<&Path>) -> Result<eom::flight::scenario::Scenario, Fail> {
+    let text = match path {
+        Some(p) => read(p)?,
+        None => eom::flight::PAPER_SCENARIO.to_string(),
+    };
+    let name = path.map(|p| p.display().to_string()).unwrap_or_else(|| "paper-launcher.toml (built in)".into());
+    eom::studies::dispersion::spec::read_scenario(&text).map(|(sc, _)| sc).map_err(|errs| {
+        Fail(
+            2,
+            format!("{name}: bad scenario:\n{}", errs.iter().map(|e| format!("  {e}")).collect::<Vec<_>>().join("\n")),
+        )
+    })
+}

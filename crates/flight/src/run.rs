@@ -1,0 +1,169 @@
+//! Flying a case of a scenario: the design flight that sets the pitch
+//! programme ([`steering`]), one case flown from lift-off to burnout with
+//! the flight's integrator settings and guards ([`fly_case`], [`fly_with`]),
+//! and the state at a time of a case's flight ([`state_at`]). The studies
+//! (`eom-studies`) fly their cases through these.
+
+use crate::error::FlyError;
+use crate::guidance::{GravityTurn, Programme, Steering, Table};
+use crate::history::{CaseRun, row};
+use crate::scenario::{Case, Law, Scenario};
+use crate::sim::{Diagnostics, Flight};
+use crate::slosh::SloshLoads;
+use eom_runtime::{Method, Options, Stats, System, integrate, integrate_with_steps};
+
+/// β of the flights' stabilized step control ([`Method::Dopri5`]). Measured
+/// on the built-in scenario against β = 0 (docs/speed.md, "Stabilized step
+/// control"): the campaign's runs 0–63 take 4.9 % fewer evaluations (0.04,
+/// DOPRI5's default: 3.3 %; 0.10: 15 % more, the control then too
+/// cautious), the dynamic elastic flights 13–14 % fewer, and the peaks of
+/// `eom fly`'s cases and of campaign runs 0–23 are as close to or closer
+/// to flights at tolerance 1e-9.
+pub const STEP_BETA: f64 = 0.06;
+
+/// The integrator settings of a flight of `case`: its own tolerance, or
+/// the scenario's.
+fn options(sc: &Scenario, case: &Case) -> Options {
+    let tol = case.tolerance.unwrap_or(sc.flight.tolerance);
+    Options {
+        method: Method::Dopri5 { rtol: tol, atol: tol, h_max: 0.1, beta: STEP_BETA },
+        output_step: Some(sc.flight.output_step),
+        max_steps: crate::guard::MAX_STEPS,
+        h_min: crate::guard::MIN_STEP,
+        ..Options::default()
+    }
+}
+
+/// The design flight's case: calm air, liquid locked, rigid structure.
+pub fn design_case() -> Case {
+    Case {
+        name: "design".into(),
+        slosh: false,
+        wind: false,
+        elasticity: false,
+        quasi_static_modes: vec![],
+        tolerance: None,
+    }
+}
+
+/// The guidance every case flies. For the gravity turn: the command of the
+/// design flight ([`design_case`], closed-loop gravity turn), sampled at the
+/// output step; for the pitch-rate programme: the programme.
+pub fn steering(sc: &Scenario) -> Result<Steering, FlyError> {
+    let g = &sc.guidance;
+    match (g.law, &g.gravity_turn, &g.pitch_rate_programme) {
+        (Law::PitchRateProgramme, _, Some(p)) => Ok(Steering::Programme(Programme::new(p))),
+        (Law::GravityTurn, Some(gt), _) => {
+            let mut samples = Vec::new();
+            let design = Steering::GravityTurn(GravityTurn::new(gt));
+            fly_with(sc, &design_case(), design, Loads::None, &mut |_, _, d| samples.push(d.command))?;
+            Ok(Steering::Table(Table::new(sc.flight.output_step, samples)))
+        }
+        _ => Err(FlyError::Setup { case: "design".into(), message: "the guidance law's table is missing".into() }),
+    }
+}
+
+/// Where a flight computes its slosh loads.
+pub enum Loads<'a> {
+    /// Nowhere: the outputs' diagnostics carry none, and cost no
+    /// evaluation of the launcher's equations ([`Flight::diagnostics`]).
+    None,
+    /// At every output, with an evaluation of the launcher's equations
+    /// there ([`Flight::evaluate`]): the CSV files of `eom fly`.
+    AtOutputs,
+    /// At the start and every accepted step's end, handed to the callback
+    /// with the time: from the integrator's own derivative there
+    /// ([`Flight::loads_at`]), so that they cost no evaluation of the
+    /// equations; the outputs' diagnostics carry none, as with `None`.
+    AtSteps(&'a mut dyn FnMut(f64, &SloshLoads)),
+}
+
+/// Flies `case` with `steering`, calling `sink` with the time, state and
+/// diagnostics at every output, and computing the slosh loads as `loads`
+/// says.
+pub fn fly_with(
+    sc: &Scenario,
+    case: &Case,
+    steering: Steering,
+    loads: Loads<'_>,
+    sink: &mut dyn FnMut(f64, &[f64], &Diagnostics),
+) -> Result<Stats, FlyError> {
+    let flight =
+        Flight::new(sc, case, steering).map_err(|message| FlyError::Setup { case: case.name.clone(), message })?;
+    let mut dx = vec![0.0; flight.nq() + flight.nv()];
+    let mut guard = crate::guard::Guard::default();
+    let mut tripped = None;
+    let at_outputs = matches!(loads, Loads::AtOutputs);
+    let mut output = |t: f64, x: &[f64]| {
+        let d = if at_outputs { flight.evaluate_with(t, x, &mut dx, true) } else { flight.diagnostics(t, x) }
+            .map_err(|e| e.to_string())?;
+        if let Err(reason) = guard.check(sc, t, x, &d) {
+            tripped = Some((reason.clone(), d.altitude, d.air_data.speed));
+            return Err(reason);
+        }
+        sink(t, x, &d);
+        Ok(())
+    };
+    let (t0, x0, tf, opts) = (0.0, flight.initial_state(), sc.flight.duration, options(sc, case));
+    let flown = match loads {
+        Loads::AtSteps(at_step) => {
+            let mut step = |t: f64, x: &[f64], dx: &[f64]| {
+                at_step(t, &flight.loads_at(t, x, dx).map_err(|e| e.to_string())?);
+                Ok(())
+            };
+            integrate_with_steps(&flight, t0, &x0, tf, &opts, &mut output, Some(&mut step))
+        }
+        Loads::None | Loads::AtOutputs => integrate(&flight, t0, &x0, tf, &opts, &mut output),
+    };
+    flown.map_err(|error| match tripped.take() {
+        Some((reason, altitude, speed)) => {
+            FlyError::Guard { case: case.name.clone(), time: error.t, reason, altitude, speed }
+        }
+        None => FlyError::Simulation { case: case.name.clone(), error: Box::new(error) },
+    })
+}
+
+/// The flight of the case named `case` and its state at `at` s, flown
+/// from lift-off with the flight's own integrator settings (for
+/// [`Flight::model_values`]: a state file of the launcher model along the
+/// trajectory).
+pub fn state_at(sc: &Scenario, case: &str, at: f64) -> Result<(Flight, Vec<f64>), FlyError> {
+    let setup = |message: String| FlyError::Setup { case: case.to_string(), message };
+    let c = sc.cases.iter().find(|c| c.name == case).ok_or_else(|| {
+        setup(format!(
+            "no such case; the scenario has {}",
+            sc.cases.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+        ))
+    })?;
+    if !(0.0..=sc.flight.duration).contains(&at) {
+        return Err(setup(format!("time {at} s is outside the flight, 0 to {} s", sc.flight.duration)));
+    }
+    let flight = Flight::new(sc, c, steering(sc)?).map_err(setup)?;
+    let x0 = flight.initial_state();
+    if at == 0.0 {
+        return Ok((flight, x0));
+    }
+    let mut last = x0.clone();
+    let opts = Options { output_step: None, ..options(sc, c) };
+    integrate(&flight, 0.0, &x0, at, &opts, &mut |_, x| {
+        last.copy_from_slice(x);
+        Ok(())
+    })
+    .map_err(|error| FlyError::Simulation { case: case.to_string(), error: Box::new(error) })?;
+    Ok((flight, last))
+}
+
+/// Flies `case` with `steering`; `progress` is called with the time reached.
+pub fn fly_case(
+    sc: &Scenario,
+    case: &Case,
+    steering: &Steering,
+    progress: &mut dyn FnMut(f64),
+) -> Result<CaseRun, FlyError> {
+    let mut rows = Vec::new();
+    let stats = fly_with(sc, case, steering.clone(), Loads::AtOutputs, &mut |t, x, d| {
+        rows.push(row(t, x, d));
+        progress(t);
+    })?;
+    Ok(CaseRun { name: case.name.clone(), rows, stats })
+}

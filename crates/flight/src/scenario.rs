@@ -1,0 +1,739 @@
+//! The flight scenario: everything a flight needs, read from TOML.
+//!
+//! Units are SI (angles in degrees where the key says `_deg`). Positions
+//! along the vehicle, `X`, are measured from the nozzle exit plane (the
+//! vehicle's aft end), positive toward the nose. Unknown keys are errors;
+//! every value is checked and a bad one is reported with its key and the
+//! range expected ([`ScenarioError`]).
+
+use crate::environment::wind::Wind;
+use serde::{Deserialize, Serialize};
+
+/// Slosh modes per tank, tanks and bending modes per plane of the compiled
+/// launcher model (`models/launcher.eom`).
+pub const MODEL_TANKS: usize = 2;
+/// See [`MODEL_TANKS`].
+pub const MODEL_MODES: usize = 3;
+/// See [`MODEL_TANKS`].
+pub const MODEL_BENDING: usize = 2;
+
+/// A scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Integration and output settings.
+    pub flight: FlightSettings,
+    /// Launch site.
+    pub site: Site,
+    /// Structure and tanks.
+    pub vehicle: VehicleSpec,
+    /// Engines.
+    pub propulsion: Propulsion,
+    /// Aerodynamics.
+    pub aerodynamics: Aerodynamics,
+    /// Bending modes.
+    pub bending: Bending,
+    /// Wind.
+    pub wind: Wind,
+    /// Guidance: the pitch command.
+    pub guidance: Guidance,
+    /// Attitude control.
+    pub control: Control,
+    /// The cases flown.
+    pub cases: Vec<Case>,
+    /// A sweep of the slosh damping ratio over the wind cases (optional).
+    #[serde(default)]
+    pub sweep: Option<Sweep>,
+    /// The values a dispersion campaign draws (`eom disperse`; optional):
+    /// carried as the TOML table it is, read and checked by the dispersion
+    /// study (`eom_studies::dispersion::spec`), which the flight does not
+    /// know.
+    #[serde(default)]
+    pub dispersions: Option<toml::Value>,
+}
+
+/// Integration and output settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlightSettings {
+    /// Flight time, s (the first-stage burn; at most 3600).
+    pub duration: f64,
+    /// Output interval, s (at least 0.001, at most the duration).
+    pub output_step: f64,
+    /// Relative and absolute tolerance of the adaptive integrator.
+    pub tolerance: f64,
+}
+
+/// Launch site.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Site {
+    /// Geodetic latitude, degrees (north positive).
+    pub latitude_deg: f64,
+    /// Launch azimuth, degrees from north toward east: the heading of the
+    /// pitch plane.
+    pub azimuth_deg: f64,
+}
+
+/// A uniform cylinder of the structure.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderSpec {
+    /// What it is.
+    pub name: String,
+    /// Mass, kg.
+    pub mass: f64,
+    /// `X` of its aft end, m.
+    pub start: f64,
+    /// Length, m.
+    pub length: f64,
+    /// Outer radius, m.
+    pub outer_radius: f64,
+    /// Inner radius, m (0: solid).
+    #[serde(default)]
+    pub inner_radius: f64,
+}
+
+/// A propellant tank.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TankSpec {
+    /// What it holds.
+    pub name: String,
+    /// Inner diameter, m.
+    pub diameter: f64,
+    /// `X` of its bottom (aft bulkhead), m.
+    pub bottom: f64,
+    /// Height of the cylindrical part, m.
+    pub height: f64,
+    /// Liquid density, kg/m³.
+    pub density: f64,
+    /// Liquid mass at lift-off, kg.
+    pub liquid_mass: f64,
+    /// Mass flow out of the tank, kg/s.
+    pub flow: f64,
+    /// Slosh damping ratio of every mode (baffles).
+    pub damping_ratio: f64,
+}
+
+/// Structure and tanks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// Overall length, m.
+    pub length: f64,
+    /// Body diameter, m.
+    pub diameter: f64,
+    /// Structure, engines, second stage: uniform cylinders.
+    pub structure: Vec<CylinderSpec>,
+    /// Propellant tanks (the compiled model has two).
+    pub tanks: Vec<TankSpec>,
+}
+
+/// The main engine: fixed, thrust along the body axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MainEngine {
+    /// Vacuum thrust, N.
+    pub vacuum_thrust: f64,
+    /// Nozzle exit area, m² (thrust = vacuum thrust − p_ambient · area).
+    pub exit_area: f64,
+}
+
+/// The control engine: thrust F2 gimballed by a pitch and a yaw angle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlEngine {
+    /// Vacuum thrust, N.
+    pub vacuum_thrust: f64,
+    /// Nozzle exit area, m².
+    pub exit_area: f64,
+    /// Gimbal angle limit, degrees.
+    pub max_angle_deg: f64,
+    /// Gimbal rate limit, degrees/s.
+    pub max_rate_deg: f64,
+    /// Actuator time constant, s.
+    pub time_constant: f64,
+}
+
+/// Engines.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Propulsion {
+    /// `X` of the engines' thrust point (gimbal), m.
+    pub position: f64,
+    /// Main engine.
+    pub main: MainEngine,
+    /// Control engine.
+    pub control: ControlEngine,
+}
+
+/// Aerodynamics of the slender body.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Aerodynamics {
+    /// Reference area, m².
+    pub reference_area: f64,
+    /// Mach numbers of the axial-force table, increasing.
+    pub mach: Vec<f64>,
+    /// Axial-force coefficient at those Mach numbers.
+    pub axial_coefficient: Vec<f64>,
+    /// Normal-force slope C_Nα, 1/rad.
+    pub normal_slope: f64,
+    /// `X` of the centre of pressure, m.
+    pub center_of_pressure: f64,
+}
+
+/// Bending modes: free–free uniform-beam shapes along the vehicle, the same
+/// in both planes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bending {
+    /// Natural frequencies, Hz, increasing (the compiled model has two).
+    pub frequencies_hz: Vec<f64>,
+    /// Modal damping ratio.
+    pub damping_ratio: f64,
+}
+
+/// Which guidance law flies the ascent (see [`crate::guidance`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Law {
+    /// A gravity turn: the calm design flight follows the air-relative
+    /// velocity after a smooth kick; every case flies its command as a
+    /// programme.
+    GravityTurn,
+    /// The paper's pitch-rate programme.
+    PitchRateProgramme,
+}
+
+/// Guidance: the law and its parameters (the table of the law named must
+/// be present).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Guidance {
+    /// The law flown.
+    pub law: Law,
+    /// Parameters of the gravity turn.
+    #[serde(default)]
+    pub gravity_turn: Option<GravityTurnSpec>,
+    /// Parameters of the pitch-rate programme.
+    #[serde(default)]
+    pub pitch_rate_programme: Option<ProgrammeSpec>,
+}
+
+/// The gravity turn's kick and blend.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GravityTurnSpec {
+    /// Start of the kick, s (vertical rise before).
+    pub kick_start: f64,
+    /// Duration of the kick, s.
+    pub kick_duration: f64,
+    /// Pitch-over of the kick, degrees.
+    pub kick_angle_deg: f64,
+    /// Time over which the command blends from the kick's attitude to the
+    /// air-relative velocity's, s.
+    pub blend: f64,
+}
+
+/// The pitch-rate programme: piecewise linear between break points.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProgrammeSpec {
+    /// Break-point times, s, increasing.
+    pub times: Vec<f64>,
+    /// Commanded pitch rate at those times, rad/s (negative: pitch over
+    /// toward the azimuth).
+    pub pitch_rate: Vec<f64>,
+}
+
+/// A sweep of the slosh damping ratio: the wind cases (and the calm cases
+/// they are compared with) are flown again at each value, every tank and
+/// mode at that ratio.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sweep {
+    /// Damping ratios, increasing, each in (0, 1).
+    pub slosh_damping: Vec<f64>,
+}
+
+/// Attitude-rate/attitude control of the gimbal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Control {
+    /// Gimbal angle per attitude error, rad/rad.
+    pub attitude_gain: f64,
+    /// Gimbal angle per rate error, rad/(rad/s).
+    pub rate_gain: f64,
+    /// Gimbal angle per integrated attitude error, rad/(rad s).
+    pub integral_gain: f64,
+}
+
+/// One case.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Name: the output file stem.
+    pub name: String,
+    /// Pendulums free (true) or locked at rest (the liquid moves as a rigid body).
+    pub slosh: bool,
+    /// Wind on.
+    pub wind: bool,
+    /// Bending modes free (true) or locked at zero (a rigid vehicle).
+    pub elasticity: bool,
+    /// Bending modes treated quasi-statically (residualized), by index in
+    /// `bending.frequencies_hz` (0 the first), each in both planes: the
+    /// mode holds the static deflection of the loads at every instant
+    /// (no modal velocity or acceleration), see [`crate::sim`]. For modes
+    /// far above the control and slosh bands; empty (the default): every
+    /// mode of an elastic case is dynamic. Only with `elasticity = true`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub quasi_static_modes: Vec<usize>,
+    /// The integrator's tolerance for this case (relative and absolute, as
+    /// `flight.tolerance`, which it replaces; `None`, the default: that
+    /// one). For a case whose outputs need more than the others', such as
+    /// a dynamic bending mode whose steps are already held by the
+    /// integrator's stability, so that a tighter tolerance costs little.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+}
+
+/// A bad scenario: the key, what was expected, what was found.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// Not valid TOML, or a key missing, unknown or of the wrong type.
+    #[error("{0}")]
+    Syntax(String),
+    /// A value out of range.
+    #[error("`{key}`: expected {expected}, found {found}")]
+    Value {
+        /// Dotted key, e.g. `vehicle.tanks[1].height`.
+        key: String,
+        /// The range or shape expected.
+        expected: String,
+        /// What the file has.
+        found: String,
+    },
+}
+
+/// Most key errors (unknown, missing, mistyped) one reading reports.
+pub const MAX_KEY_ERRORS: usize = 100;
+
+/// The name between the first pair of backquotes of a serde message
+/// (`unknown field `x`, expected ...` → `x`).
+fn quoted(message: &str) -> Option<&str> {
+    let start = message.find('`')? + 1;
+    let len = message[start..].find('`')?;
+    Some(&message[start..start + len])
+}
+
+/// The value at a path of keys and `[i]` indices (an index past the end of
+/// an array of the reference takes its last element).
+fn at_path<'a>(mut v: &'a toml::Value, path: &[String]) -> Option<&'a toml::Value> {
+    for seg in path {
+        v = match seg.strip_prefix('[').and_then(|s| s.strip_suffix(']')).and_then(|i| i.parse::<usize>().ok()) {
+            Some(i) => {
+                let a = v.as_array()?;
+                a.get(i).or(a.last())?
+            }
+            None => v.as_table()?.get(seg.trim_start_matches('.'))?,
+        };
+    }
+    Some(v)
+}
+
+fn at_path_mut<'a>(mut v: &'a mut toml::Value, path: &[String]) -> Option<&'a mut toml::Value> {
+    for seg in path {
+        v = match seg.strip_prefix('[').and_then(|s| s.strip_suffix(']')).and_then(|i| i.parse::<usize>().ok()) {
+            Some(i) => v.as_array_mut()?.get_mut(i)?,
+            None => v.as_table_mut()?.get_mut(seg.trim_start_matches('.'))?,
+        };
+    }
+    Some(v)
+}
+
+/// The built-in scenario as TOML: the values a key error is repaired
+/// with, so that reading goes on to the next error ([`read_all`]).
+pub fn reference() -> toml::Value {
+    crate::PAPER_SCENARIO.parse::<toml::Table>().map(toml::Value::Table).unwrap_or(toml::Value::Boolean(false))
+}
+
+/// Deserializes `value` as a `T`, reporting every unknown, missing and
+/// mistyped key (up to [`MAX_KEY_ERRORS`]), not only the first: after each
+/// error the value is repaired from `reference` (the same table of the
+/// built-in scenario) and read again. Keys are reported with `prefix`
+/// (the table's own key, empty for the whole scenario) before their path.
+pub fn read_all<T: serde::de::DeserializeOwned>(
+    mut value: toml::Value,
+    reference: &toml::Value,
+    prefix: &str,
+) -> Result<T, Vec<ScenarioError>> {
+    let mut errors = Vec::new();
+    loop {
+        match serde_path_to_error::deserialize::<_, T>(value.clone()) {
+            Ok(s) if errors.is_empty() => return Ok(s),
+            Ok(_) => return Err(errors),
+            Err(e) => {
+                let segments: Vec<String> = e.path().iter().map(|s| s.to_string()).collect();
+                let path = e.path().to_string();
+                let message = e.into_inner().message().to_string();
+                let at = match (segments.is_empty(), prefix.is_empty()) {
+                    (true, true) => String::new(),
+                    (true, false) => format!("`{prefix}`: "),
+                    (false, true) => format!("`{path}`: "),
+                    (false, false) => format!("`{prefix}.{path}`: "),
+                };
+                errors.push(ScenarioError::Syntax(format!("{at}{message}")));
+                if errors.len() >= MAX_KEY_ERRORS || !repair(&mut value, &segments, &message, reference) {
+                    return Err(errors);
+                }
+            }
+        }
+    }
+}
+
+/// Makes `value` get past a key error so that the next one can be found:
+/// removes an unknown key, gives a missing or mistyped one the reference's
+/// value. False when it cannot (the reading stops there).
+fn repair(value: &mut toml::Value, path: &[String], message: &str, reference: &toml::Value) -> bool {
+    let name = quoted(message).map(str::to_string);
+    if message.starts_with("unknown field") {
+        let Some(name) = name else { return false };
+        // The path ends at the unknown key or at the table holding it.
+        let parent = if path.last().map(|s| s.trim_start_matches('.')) == Some(name.as_str()) {
+            &path[..path.len() - 1]
+        } else {
+            path
+        };
+        return at_path_mut(value, parent).and_then(|t| t.as_table_mut()).and_then(|t| t.remove(&name)).is_some();
+    }
+    if message.starts_with("missing field") {
+        let Some(name) = name else { return false };
+        let mut full = path.to_vec();
+        full.push(name.clone());
+        let Some(r) = at_path(reference, &full).cloned() else { return false };
+        return match at_path_mut(value, path).and_then(|t| t.as_table_mut()) {
+            Some(t) => t.insert(name, r).is_none(),
+            None => false,
+        };
+    }
+    // A value of the wrong type or shape: the reference's value.
+    let (Some(r), Some(slot)) = (at_path(reference, path).cloned(), at_path_mut(value, path)) else { return false };
+    if *slot == r {
+        return false;
+    }
+    *slot = r;
+    true
+}
+
+struct Check(Vec<ScenarioError>);
+
+impl Check {
+    fn fail(&mut self, key: impl Into<String>, expected: impl Into<String>, found: impl std::fmt::Display) {
+        self.0.push(ScenarioError::Value { key: key.into(), expected: expected.into(), found: found.to_string() });
+    }
+    fn finite(&mut self, key: &str, v: f64) -> bool {
+        if v.is_finite() {
+            true
+        } else {
+            self.fail(key, "a finite number", v);
+            false
+        }
+    }
+    fn positive(&mut self, key: &str, v: f64) {
+        if self.finite(key, v) && v <= 0.0 {
+            self.fail(key, "a positive number", v);
+        }
+    }
+    fn non_negative(&mut self, key: &str, v: f64) {
+        if self.finite(key, v) && v < 0.0 {
+            self.fail(key, "a number ≥ 0", v);
+        }
+    }
+    fn within(&mut self, key: &str, v: f64, lo: f64, hi: f64) {
+        if self.finite(key, v) && !(lo..=hi).contains(&v) {
+            self.fail(key, format!("a number in [{lo}, {hi}]"), v);
+        }
+    }
+    fn increasing(&mut self, key: &str, v: &[f64]) {
+        if v.is_empty() {
+            self.fail(key, "a non-empty list", "[]");
+        }
+        for (i, x) in v.iter().enumerate() {
+            self.finite(&format!("{key}[{i}]"), *x);
+        }
+        if let Some(i) = (1..v.len()).find(|&i| v[i] <= v[i - 1]) {
+            self.fail(format!("{key}[{i}]"), format!("a value above the previous one, {}", v[i - 1]), v[i]);
+        }
+    }
+    fn same_length(&mut self, key: &str, v: &[f64], other: &str, n: usize) {
+        if v.len() != n {
+            self.fail(key, format!("{n} values, one per entry of `{other}`"), format!("{} values", v.len()));
+        }
+        for (i, x) in v.iter().enumerate() {
+            self.finite(&format!("{key}[{i}]"), *x);
+        }
+    }
+}
+
+impl Scenario {
+    /// Reads and checks a scenario. All value errors are returned together.
+    ///
+    /// A key unknown, missing or of the wrong type is reported with its
+    /// dotted path, and every such key is found, not only the first: after
+    /// each, the reading goes on with the key removed (unknown), or given
+    /// the built-in scenario's value (missing or mistyped), up to
+    /// [`MAX_KEY_ERRORS`]. Values are checked only when every key is right.
+    pub fn from_toml(text: &str) -> Result<Scenario, Vec<ScenarioError>> {
+        let table: toml::Table =
+            text.parse().map_err(|e: toml::de::Error| vec![ScenarioError::Syntax(e.to_string())])?;
+        let s: Scenario = read_all(toml::Value::Table(table), &reference(), "")?;
+        s.check()?;
+        Ok(s)
+    }
+
+    /// Checks every value (see the field documentation for the ranges).
+    pub fn check(&self) -> Result<(), Vec<ScenarioError>> {
+        let mut c = Check(Vec::new());
+        let f = &self.flight;
+        c.positive("flight.duration", f.duration);
+        if f.duration.is_finite() && f.duration > 3600.0 {
+            c.fail("flight.duration", "at most 3600 s (a first-stage flight)", f.duration);
+        }
+        c.positive("flight.output_step", f.output_step);
+        if f.output_step.is_finite() && f.output_step > 0.0 && f.output_step < 1e-3 {
+            c.fail("flight.output_step", "at least 0.001 s (finer outputs only multiply the rows)", f.output_step);
+        }
+        if f.output_step.is_finite() && f.duration.is_finite() && f.output_step > f.duration {
+            c.fail("flight.output_step", format!("at most flight.duration = {}", f.duration), f.output_step);
+        }
+        c.within("flight.tolerance", f.tolerance, 1e-12, 1e-2);
+        c.within("site.latitude_deg", self.site.latitude_deg, -90.0, 90.0);
+        c.within("site.azimuth_deg", self.site.azimuth_deg, 0.0, 360.0);
+        let v = &self.vehicle;
+        c.positive("vehicle.length", v.length);
+        c.positive("vehicle.diameter", v.diameter);
+        if v.structure.is_empty() {
+            c.fail("vehicle.structure", "at least one cylinder", "none");
+        }
+        for (i, s) in v.structure.iter().enumerate() {
+            let k = |f: &str| format!("vehicle.structure[{i}].{f}");
+            c.positive(&k("mass"), s.mass);
+            c.positive(&k("length"), s.length);
+            c.positive(&k("outer_radius"), s.outer_radius);
+            c.non_negative(&k("inner_radius"), s.inner_radius);
+            if s.inner_radius > s.outer_radius {
+                c.fail(k("inner_radius"), format!("at most outer_radius = {}", s.outer_radius), s.inner_radius);
+            }
+            c.within(&k("start"), s.start, 0.0, v.length);
+            if s.start + s.length > v.length + 1e-9 {
+                c.fail(k("length"), format!("to end within vehicle.length = {}", v.length), s.start + s.length);
+            }
+        }
+        if v.tanks.len() != MODEL_TANKS {
+            c.fail(
+                "vehicle.tanks",
+                format!("{MODEL_TANKS} tanks (the compiled launcher model; edit models/launcher.eom for more)"),
+                format!("{} tanks", v.tanks.len()),
+            );
+        }
+        for (j, t) in v.tanks.iter().enumerate() {
+            let k = |f: &str| format!("vehicle.tanks[{j}].{f}");
+            c.positive(&k("diameter"), t.diameter);
+            c.positive(&k("height"), t.height);
+            c.positive(&k("density"), t.density);
+            c.positive(&k("liquid_mass"), t.liquid_mass);
+            c.non_negative(&k("flow"), t.flow);
+            c.within(&k("damping_ratio"), t.damping_ratio, 0.0, 1.0);
+            c.within(&k("bottom"), t.bottom, 0.0, v.length);
+            let fill = t.liquid_mass / (t.density * std::f64::consts::PI * t.diameter * t.diameter / 4.0);
+            if fill.is_finite() && t.height.is_finite() && fill > t.height {
+                c.fail(
+                    k("liquid_mass"),
+                    format!("a fill at most the tank height {} m", t.height),
+                    format!("{} kg, which fills {fill:.3} m", t.liquid_mass),
+                );
+            }
+            if t.flow * f.duration >= t.liquid_mass {
+                c.fail(
+                    k("flow"),
+                    format!(
+                        "less than liquid_mass / flight.duration = {:.4} kg/s (the tank must not run dry)",
+                        t.liquid_mass / f.duration
+                    ),
+                    t.flow,
+                );
+            }
+        }
+        let p = &self.propulsion;
+        c.within("propulsion.position", p.position, 0.0, v.length);
+        c.positive("propulsion.main.vacuum_thrust", p.main.vacuum_thrust);
+        c.non_negative("propulsion.main.exit_area", p.main.exit_area);
+        c.positive("propulsion.control.vacuum_thrust", p.control.vacuum_thrust);
+        c.non_negative("propulsion.control.exit_area", p.control.exit_area);
+        c.within("propulsion.control.max_angle_deg", p.control.max_angle_deg, 0.1, 45.0);
+        c.positive("propulsion.control.max_rate_deg", p.control.max_rate_deg);
+        c.positive("propulsion.control.time_constant", p.control.time_constant);
+        let a = &self.aerodynamics;
+        c.positive("aerodynamics.reference_area", a.reference_area);
+        c.increasing("aerodynamics.mach", &a.mach);
+        c.same_length("aerodynamics.axial_coefficient", &a.axial_coefficient, "aerodynamics.mach", a.mach.len());
+        c.non_negative("aerodynamics.normal_slope", a.normal_slope);
+        c.within("aerodynamics.center_of_pressure", a.center_of_pressure, 0.0, v.length);
+        let b = &self.bending;
+        if b.frequencies_hz.len() != MODEL_BENDING {
+            c.fail(
+                "bending.frequencies_hz",
+                format!("{MODEL_BENDING} frequencies (the compiled launcher model)"),
+                format!("{} values", b.frequencies_hz.len()),
+            );
+        }
+        c.increasing("bending.frequencies_hz", &b.frequencies_hz);
+        for (i, x) in b.frequencies_hz.iter().enumerate() {
+            c.positive(&format!("bending.frequencies_hz[{i}]"), *x);
+        }
+        c.within("bending.damping_ratio", b.damping_ratio, 0.0, 1.0);
+        let w = &self.wind;
+        if w.profile.is_empty() {
+            c.fail("wind.profile", "at least one point", "an empty table");
+        }
+        for (i, pt) in w.profile.iter().enumerate() {
+            c.finite(&format!("wind.profile[{i}].north"), pt.north);
+            c.finite(&format!("wind.profile[{i}].east"), pt.east);
+        }
+        let alts: Vec<f64> = w.profile.iter().map(|p| p.altitude).collect();
+        if !alts.is_empty() {
+            c.increasing("wind.profile.altitude", &alts);
+        }
+        for (i, g) in w.gusts.iter().enumerate() {
+            let k = |f: &str| format!("wind.gusts[{i}].{f}");
+            c.non_negative(&k("altitude"), g.altitude);
+            c.positive(&k("length"), g.length);
+            c.finite(&k("speed"), g.speed);
+            c.finite(&k("toward_deg"), g.toward_deg);
+        }
+        let g = &self.guidance;
+        // every table given is checked; the one the law names must be given
+        if let Some(gt) = &g.gravity_turn {
+            c.positive("guidance.gravity_turn.kick_start", gt.kick_start);
+            c.positive("guidance.gravity_turn.kick_duration", gt.kick_duration);
+            c.within("guidance.gravity_turn.kick_angle_deg", gt.kick_angle_deg, 0.0, 45.0);
+            c.positive("guidance.gravity_turn.blend", gt.blend);
+            if gt.kick_start + gt.kick_duration + gt.blend >= f.duration {
+                c.fail(
+                    "guidance.gravity_turn.blend",
+                    format!("kick_start + kick_duration + blend before flight.duration = {}", f.duration),
+                    gt.kick_start + gt.kick_duration + gt.blend,
+                );
+            }
+        } else if g.law == Law::GravityTurn {
+            c.fail("guidance.gravity_turn", "a table (law = \"gravity_turn\")", "none");
+        }
+        if let Some(pr) = &g.pitch_rate_programme {
+            c.increasing("guidance.pitch_rate_programme.times", &pr.times);
+            c.same_length(
+                "guidance.pitch_rate_programme.pitch_rate",
+                &pr.pitch_rate,
+                "guidance.pitch_rate_programme.times",
+                pr.times.len(),
+            );
+        } else if g.law == Law::PitchRateProgramme {
+            c.fail("guidance.pitch_rate_programme", "a table (law = \"pitch_rate_programme\")", "none");
+        }
+        if let Some(sw) = &self.sweep {
+            c.increasing("sweep.slosh_damping", &sw.slosh_damping);
+            for (i, z) in sw.slosh_damping.iter().enumerate() {
+                if z.is_finite() && !(*z > 0.0 && *z < 1.0) {
+                    c.fail(format!("sweep.slosh_damping[{i}]"), "a damping ratio in (0, 1)", z);
+                }
+            }
+        }
+        c.non_negative("control.attitude_gain", self.control.attitude_gain);
+        c.non_negative("control.rate_gain", self.control.rate_gain);
+        c.non_negative("control.integral_gain", self.control.integral_gain);
+        if self.cases.is_empty() {
+            c.fail("cases", "at least one case", "none");
+        }
+        for (i, case) in self.cases.iter().enumerate() {
+            let ok = !case.name.is_empty()
+                && case.name.len() <= 64
+                && case.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-');
+            if !ok {
+                c.fail(
+                    format!("cases[{i}].name"),
+                    "a name of 1 to 64 letters, digits, '_' or '-' (it names the case's files)",
+                    format!("{:?}", case.name),
+                );
+            }
+            if self.cases[..i].iter().any(|o| o.name == case.name) {
+                c.fail(format!("cases[{i}].name"), "a name not used by an earlier case", format!("{:?}", case.name));
+            }
+            if let Some(tol) = case.tolerance {
+                c.within(&format!("cases[{i}].tolerance"), tol, 1e-12, 1e-2);
+            }
+            let key = format!("cases[{i}].quasi_static_modes");
+            if !case.quasi_static_modes.is_empty() && !case.elasticity {
+                c.fail(
+                    &key,
+                    "no modes for a rigid case (elasticity = false)",
+                    format!("{:?}", case.quasi_static_modes),
+                );
+            }
+            for (n, &b) in case.quasi_static_modes.iter().enumerate() {
+                if b >= MODEL_BENDING {
+                    c.fail(format!("{key}[{n}]"), format!("a mode index below {MODEL_BENDING}"), b);
+                } else if case.quasi_static_modes[..n].contains(&b) {
+                    c.fail(format!("{key}[{n}]"), "a mode not named before", b);
+                }
+            }
+        }
+        if c.0.is_empty() { Ok(()) } else { Err(c.0) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every unknown, missing and mistyped key of a file is reported with
+    /// its path (issue 12: only the first one was), and nothing runs.
+    #[test]
+    fn every_key_error_is_reported() {
+        let text = crate::PAPER_SCENARIO
+            .replacen("[flight]", "[flight]\nspeed_of_light = 3e8", 1)
+            .replacen("[site]", "[site]\nmoon = true", 1)
+            .replacen("[control]", "[control]\nextra_gain = 1.0", 1);
+        // A missing key: drop the guidance table's first key line.
+        let g = text.find("[guidance]").unwrap_or(0);
+        let key_line = text[g..]
+            .lines()
+            .skip(1)
+            .find(|l| l.contains('=') && !l.trim_start().starts_with('#'))
+            .unwrap_or("")
+            .to_string();
+        let missing = key_line.split('=').next().unwrap_or("").trim().to_string();
+        let at = g + text[g..].find(&key_line).unwrap_or(0);
+        let text = format!("{}{}", &text[..at], &text[at + key_line.len()..]);
+        let errors = Scenario::from_toml(&text).err().unwrap_or_default();
+        let all: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+        let joined = all.join("\n");
+        assert_eq!(all.len(), 4, "{joined}");
+        assert!(joined.contains("`flight.speed_of_light`: unknown field `speed_of_light`"), "{joined}");
+        assert!(joined.contains("unknown field `moon`"), "{joined}");
+        assert!(joined.contains("unknown field `extra_gain`"), "{joined}");
+        assert!(joined.contains(&format!("`guidance`: missing field `{missing}`")), "{joined}");
+    }
+
+    #[test]
+    fn mistyped_keys_are_all_reported() {
+        let text = crate::PAPER_SCENARIO
+            .replacen("[flight]", "[flight]\n", 1)
+            .replace("duration = ", "duration = \"long\" #")
+            .replace("latitude_deg = ", "latitude_deg = [1] #");
+        let errors = Scenario::from_toml(&text).err().unwrap_or_default();
+        let joined = errors.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("\n");
+        assert!(joined.contains("`flight.duration`: invalid type: string \"long\""), "{joined}");
+        assert!(joined.contains("`site.latitude_deg`: invalid type: sequence"), "{joined}");
+    }
+}

@@ -1,0 +1,154 @@
+//! Bad scenarios: each is an error naming the key and what was expected
+//! (`tests/fly_command.rs` checks that `eom fly` then writes nothing).
+
+use eom_flight::PAPER_SCENARIO;
+use eom_flight::scenario::Scenario;
+
+/// The paper's scenario with one edit (`from` must occur in it).
+fn edited(from: &str, to: &str) -> String {
+    assert!(PAPER_SCENARIO.contains(from), "the scenario has no `{from}`");
+    PAPER_SCENARIO.replacen(from, to, 1)
+}
+
+/// The error text of a scenario that must be refused.
+fn refused(text: &str) -> String {
+    match Scenario::from_toml(text) {
+        Ok(_) => panic!("accepted a bad scenario"),
+        Err(errs) => errs.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("\n"),
+    }
+}
+
+fn says(text: &str, parts: &[&str]) {
+    let e = refused(text);
+    for p in parts {
+        assert!(e.contains(p), "error `{e}` does not say `{p}`");
+    }
+}
+
+#[test]
+fn the_paper_scenario_is_valid() {
+    let s = Scenario::from_toml(PAPER_SCENARIO).unwrap_or_else(|e| panic!("{e:?}"));
+    assert_eq!(s.cases.len(), 7);
+    // the file in the repository is the one built in
+    let file = std::fs::read_to_string(format!("{}/../../scenarios/paper-launcher.toml", env!("CARGO_MANIFEST_DIR")))
+        .unwrap_or_default();
+    assert_eq!(file, PAPER_SCENARIO);
+}
+
+#[test]
+fn quasi_static_modes_name_existing_modes_of_an_elastic_case() {
+    // the first case (nominal) is rigid
+    says(
+        &edited("elasticity = false\n", "elasticity = false\nquasi_static_modes = [1]\n"),
+        &["cases[0].quasi_static_modes", "no modes for a rigid case"],
+    );
+    says(
+        &edited("quasi_static_modes = [1]", "quasi_static_modes = [2]"),
+        &["cases[6].quasi_static_modes[0]", "below 2"],
+    );
+    says(
+        &edited("quasi_static_modes = [1]", "quasi_static_modes = [1, 1]"),
+        &["quasi_static_modes[1]", "not named before"],
+    );
+    says(&edited("quasi_static_modes = [1]", "quasi_static_modes = [-1]"), &["quasi_static_modes"]);
+}
+
+#[test]
+fn a_cases_own_tolerance_is_a_tolerance() {
+    // elastic_wind (the fifth case) sets 1e-7
+    let s = Scenario::from_toml(PAPER_SCENARIO).unwrap_or_else(|e| panic!("{e:?}"));
+    assert_eq!(s.cases[4].tolerance, Some(1e-7));
+    assert_eq!(s.cases[0].tolerance, None);
+    says(&edited("tolerance = 1e-7 ", "tolerance = 0.0 "), &["cases[4].tolerance", "0"]);
+    says(&edited("tolerance = 1e-7 ", "tolerance = 0.5 "), &["cases[4].tolerance", "0.5"]);
+    says(&edited("tolerance = 1e-7 ", "tolerance = \"fine\" "), &["tolerance", "invalid type"]);
+}
+
+#[test]
+fn missing_unknown_and_mistyped_keys() {
+    says(&edited("duration = 120.0", ""), &["missing field `duration`"]);
+    says(&edited("tolerance = 1e-5", "tolerance = 1e-5\ncolour = 3"), &["unknown field `colour`"]);
+    says(&edited("duration = 120.0", "duration = \"long\""), &["duration", "invalid type"]);
+    says(&edited("slosh = true", "slosh = 1"), &["slosh", "invalid type"]);
+}
+
+#[test]
+fn out_of_range_values_name_their_key() {
+    let cases: [(&str, &str, &[&str]); 20] = [
+        ("mass = 1500.0", "mass = -1500.0", &["vehicle.structure[0].mass", "positive"]),
+        ("height = 7.5 ", "height = 5.0 ", &["vehicle.tanks[0].liquid_mass", "at most the tank height 5"]),
+        ("diameter = 1.3\nbottom = 10.0", "diameter = 0.0\nbottom = 10.0", &["vehicle.tanks[1].diameter", "positive"]),
+        ("normal_slope = 3.0", "normal_slope = nan", &["aerodynamics.normal_slope", "finite"]),
+        ("latitude_deg = 35.2", "latitude_deg = 95.0", &["site.latitude_deg", "[-90, 90]"]),
+        ("flow = 113.68", "flow = 200.0", &["vehicle.tanks[0].flow", "must not run dry"]),
+        (
+            "frequencies_hz = [3.0, 8.4]",
+            "frequencies_hz = [3.0, 8.4, 15.0]",
+            &["bending.frequencies_hz", "2 frequencies"],
+        ),
+        (
+            "frequencies_hz = [3.0, 8.4]",
+            "frequencies_hz = [8.4, 3.0]",
+            &["bending.frequencies_hz[1]", "above the previous"],
+        ),
+        (
+            "times = [10.0, 10.5, 12.0, 83.0, 118.0]",
+            "times = [10.0, 12.0, 10.5, 83.0, 118.0]",
+            &["guidance.pitch_rate_programme.times[2]", "above the previous one, 12"],
+        ),
+        (
+            "pitch_rate = [0.0, -0.014, -0.014, -0.012, -0.004]",
+            "pitch_rate = [0.0, -0.014]",
+            &["guidance.pitch_rate_programme.pitch_rate", "5 values"],
+        ),
+        (
+            "axial_coefficient = [0.28, 0.28,",
+            "axial_coefficient = [0.28,",
+            &["aerodynamics.axial_coefficient", "17 values"],
+        ),
+        ("output_step = 0.05", "output_step = 500.0", &["flight.output_step", "at most flight.duration"]),
+        ("length = 300.0", "length = -300.0", &["wind.gusts[0].length", "positive"]),
+        ("{ altitude = 2000.0", "{ altitude = 800.0", &["wind.profile.altitude[2]", "above the previous one, 1000"]),
+        ("law = \"gravity_turn\"", "law = \"looping\"", &["looping", "gravity_turn"]),
+        ("kick_angle_deg = 0.35", "kick_angle_deg = 60.0", &["guidance.gravity_turn.kick_angle_deg", "[0, 45]"]),
+        ("blend = 10.0", "blend = 200.0", &["guidance.gravity_turn.blend", "before flight.duration"]),
+        ("slosh_damping = [5e-4,", "slosh_damping = [0.0,", &["sweep.slosh_damping[0]", "(0, 1)"]),
+        ("max_angle_deg = 10.0", "max_angle_deg = 0.0", &["propulsion.control.max_angle_deg"]),
+        ("name = \"wind\" ", "name = \"nominal\" ", &["cases[1].name", "not used by an earlier case"]),
+    ];
+    for (from, to, parts) in cases {
+        if Scenario::from_toml(&edited(from, to)).is_ok() {
+            panic!("accepted `{to}`");
+        }
+        says(&edited(from, to), parts);
+    }
+}
+
+#[test]
+fn empty_tables_and_wrong_counts() {
+    let start = PAPER_SCENARIO.find("profile = [").unwrap_or(0);
+    let end = start + PAPER_SCENARIO[start..].find("\n]").unwrap_or(0) + 2;
+    let empty = format!("{}profile = []{}", &PAPER_SCENARIO[..start], &PAPER_SCENARIO[end..]);
+    says(&empty, &["wind.profile", "at least one point"]);
+    // one tank only
+    let fuel = PAPER_SCENARIO.find("[[vehicle.tanks]]\nname = \"fuel").unwrap_or(0);
+    let after = fuel + PAPER_SCENARIO[fuel..].find("[propulsion]").unwrap_or(0);
+    let one = format!("{}{}", &PAPER_SCENARIO[..fuel], &PAPER_SCENARIO[after..]);
+    says(&one, &["vehicle.tanks", "2 tanks", "found 1 tanks"]);
+    // every problem is reported, not only the first
+    let two =
+        edited("latitude_deg = 35.2", "latitude_deg = 95.0").replacen("normal_slope = 3.0", "normal_slope = -1.0", 1);
+    says(&two, &["site.latitude_deg", "aerodynamics.normal_slope"]);
+    // the law's table must be there
+    let gt = PAPER_SCENARIO.find("[guidance.gravity_turn]").unwrap_or(0);
+    let after = gt + PAPER_SCENARIO[gt..].find("[guidance.pitch_rate_programme]").unwrap_or(0);
+    let without = format!("{}{}", &PAPER_SCENARIO[..gt], &PAPER_SCENARIO[after..]);
+    says(&without, &["guidance.gravity_turn", "a table"]);
+}
+
+#[test]
+fn the_paper_programme_is_a_valid_alternative() {
+    let s = Scenario::from_toml(&edited("law = \"gravity_turn\"", "law = \"pitch_rate_programme\""))
+        .unwrap_or_else(|e| panic!("{e:?}"));
+    assert_eq!(s.guidance.law, eom_flight::scenario::Law::PitchRateProgramme);
+}

@@ -1,0 +1,213 @@
+//! The pitch-plane and yaw-plane systems of a linearization.
+//!
+//! The analysis state of a plane (pitch; yaw in brackets):
+//!
+//! * rigid: the attitude perturbation `φ_y` (`φ_z`), rad, the small rotation
+//!   about body y (z) from the nominal attitude `q₀` (`q = q₀ ⊗ (1, φ/2)`,
+//!   body axes), the lateral velocity `w` (`v`), m/s, and the body rate `q`
+//!   (`r`), rad/s;
+//! * each free pendulum's angle `ψ_z[j,k]` (`ψ_y[j,k]`) and its rate;
+//! * each free bending mode's `η_z[b]` (`η_y[b]`) and its rate;
+//! * the gimbal angle `δp` (`δy`) and the integrated attitude error.
+//!
+//! Kept out: position (slowly varying; gravity, air and wind change over
+//! kilometres, far slower than the attitude modes), the axial velocity `u`
+//! (the speed along the path, changed by thrust over tens of seconds), and
+//! roll (uncontrolled, and decoupled at first order about the roll-free
+//! nominal of this axisymmetric vehicle: the roll rows and columns of the
+//! Jacobian vanish there except through the Earth's rotation). The
+//! coupling between the planes is the Earth's rotation (Coriolis) and the
+//! nominal pendulum angles, at least four orders of magnitude below the
+//! in-plane terms along the paper's flight ([`cross_coupling`]); the planes
+//! are analysed apart, which keeps the pitch and yaw modes apart where the
+//! axisymmetric vehicle makes them degenerate.
+//!
+//! With `φ = 2 vec(q₀* ⊗ q)`, `δq = ½ q₀ ⊗ (0, φ)` and `der(φ) = 2 vec(q₀* ⊗
+//! der(δq)) − ½ ω₀ × φ`; the last term has no in-plane part.
+
+use super::linearize::Linearization;
+use eom_flight::scenario::{MODEL_BENDING, MODEL_MODES, MODEL_TANKS};
+use eom_flight::sim::{DELTA_P, ETA_Y, ETA_Z, Flight, INTEGRAL, NQ, NX, PSI_Y, PSI_Z, U};
+use nalgebra::{DMatrix, DVector, Matrix4, RowDVector, Vector4};
+
+/// The attitude plane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Plane {
+    /// Pitch: body x–z plane (rotation about y).
+    Pitch,
+    /// Yaw: body x–y plane (rotation about z).
+    Yaw,
+}
+
+impl Plane {
+    /// `"pitch"` or `"yaw"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Plane::Pitch => "pitch",
+            Plane::Yaw => "yaw",
+        }
+    }
+}
+
+/// A group of analysis states that one mode label names.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Group {
+    /// `rigid`, `slosh j k`, `bending b`, `actuator`, `controller`.
+    pub name: String,
+    /// Indices into the plane's states.
+    pub states: Vec<usize>,
+}
+
+/// One plane's linear system `der(z) = A z`, and its loop broken at the
+/// actuator command: `der(z) = A_b z + b δ_in`, `δ_c = c z`.
+#[derive(Clone, Debug)]
+pub struct PlaneSystem {
+    /// The plane.
+    pub plane: Plane,
+    /// State names (see the module documentation).
+    pub names: Vec<String>,
+    /// The groups, in a fixed order: rigid, slosh j k, bending b, actuator,
+    /// controller (only those with free states).
+    pub groups: Vec<Group>,
+    /// Closed-loop `A`.
+    pub closed: DMatrix<f64>,
+    /// Broken-loop `A_b`.
+    pub broken: DMatrix<f64>,
+    /// `b`.
+    pub input: DVector<f64>,
+    /// `c`.
+    pub output: RowDVector<f64>,
+    /// The map of plane states to flight-state perturbations, `δx = E z`
+    /// (`NX × n`; the attitude through `δq = ½ q₀ ⊗ (0, φ)`).
+    pub embed: DMatrix<f64>,
+    /// Index of the integrated attitude error among the states (the
+    /// controller, left out of the open loop).
+    pub controller: usize,
+}
+
+/// Where a plane state sits in the flight state: a component, or the
+/// attitude about body axis 1 (y) or 2 (z) through the quaternion.
+#[derive(Clone, Copy, Debug)]
+enum Slot {
+    State(usize),
+    Attitude(usize),
+}
+
+/// Left-multiplication matrix of a quaternion (scalar first): `a ⊗ b = L(a) b`.
+fn left(a: &Vector4<f64>) -> Matrix4<f64> {
+    Matrix4::new(a[0], -a[1], -a[2], -a[3], a[1], a[0], -a[3], a[2], a[2], a[3], a[0], -a[1], a[3], -a[2], a[1], a[0])
+}
+
+fn slots(flight: &Flight, plane: Plane) -> (Vec<String>, Vec<Slot>, Vec<Group>) {
+    let locked = flight.locked();
+    // velocity 6 + n is the rate of coordinate 7 + n
+    let free = |c: usize| !locked[c - 1];
+    let (axis, vel, rate, psi, eta, s) = match plane {
+        Plane::Pitch => (1, U + 2, U + 4, PSI_Z, ETA_Z, ("theta", "w", "q", "psi_z", "eta_z")),
+        Plane::Yaw => (2, U + 1, U + 5, PSI_Y, ETA_Y, ("yaw", "v", "r", "psi_y", "eta_y")),
+    };
+    let k = match plane {
+        Plane::Pitch => 0,
+        Plane::Yaw => 1,
+    };
+    let mut names = vec![s.0.to_string(), s.1.to_string(), s.2.to_string()];
+    let mut slot = vec![Slot::Attitude(axis), Slot::State(vel), Slot::State(rate)];
+    let mut groups = vec![Group { name: "rigid".into(), states: vec![0, 1, 2] }];
+    let mut pair = |name: String, label: String, c: usize, names: &mut Vec<String>, slot: &mut Vec<Slot>| {
+        let i = names.len();
+        names.push(name.clone());
+        names.push(format!("der({name})"));
+        slot.push(Slot::State(c));
+        slot.push(Slot::State(NQ + c - 1));
+        groups.push(Group { name: label, states: vec![i, i + 1] });
+    };
+    for j in 0..MODEL_TANKS {
+        for m in 0..MODEL_MODES {
+            let c = psi + j * MODEL_MODES + m;
+            if free(c) {
+                pair(format!("{}[{j},{m}]", s.3), format!("slosh {j} {m}"), c, &mut names, &mut slot);
+            }
+        }
+    }
+    for b in 0..MODEL_BENDING {
+        let c = eta + b;
+        if free(c) {
+            pair(format!("{}[{b}]", s.4), format!("bending {b}"), c, &mut names, &mut slot);
+        }
+    }
+    let i = names.len();
+    names.push(if k == 0 { "delta_p" } else { "delta_y" }.into());
+    slot.push(Slot::State(DELTA_P + k));
+    names.push(if k == 0 { "integral_pitch_error" } else { "integral_yaw_error" }.into());
+    slot.push(Slot::State(INTEGRAL + k));
+    groups.push(Group { name: "actuator".into(), states: vec![i] });
+    groups.push(Group { name: "controller".into(), states: vec![i + 1] });
+    (names, slot, groups)
+}
+
+/// The row and column maps of the plane's states: `z → δx` (`NX × n`) and
+/// `δẋ → ż` (`n × NX`).
+fn maps(x: &[f64], slot: &[Slot]) -> (DMatrix<f64>, DMatrix<f64>) {
+    let q0 = Vector4::new(x[3], x[4], x[5], x[6]).normalize();
+    let (lq, lc) = (left(&q0), left(&Vector4::new(q0[0], -q0[1], -q0[2], -q0[3])));
+    let n = slot.len();
+    let mut e = DMatrix::zeros(NX, n);
+    let mut r = DMatrix::zeros(n, NX);
+    for (i, s) in slot.iter().enumerate() {
+        match *s {
+            Slot::State(c) => {
+                e[(c, i)] = 1.0;
+                r[(i, c)] = 1.0;
+            }
+            Slot::Attitude(axis) => {
+                for m in 0..4 {
+                    e[(3 + m, i)] = 0.5 * lq[(m, axis + 1)];
+                    r[(i, 3 + m)] = 2.0 * lc[(axis + 1, m)];
+                }
+            }
+        }
+    }
+    (e, r)
+}
+
+/// The plane system of `lin` (the linearization of `flight` at state `x`).
+pub fn plane_system(lin: &Linearization, flight: &Flight, x: &[f64], plane: Plane) -> PlaneSystem {
+    let (names, slot, groups) = slots(flight, plane);
+    let (e, r) = maps(x, &slot);
+    let k = if plane == Plane::Pitch { 0 } else { 1 };
+    let controller = names.len() - 1;
+    PlaneSystem {
+        plane,
+        closed: &r * &lin.closed * &e,
+        broken: &r * &lin.broken * &e,
+        input: &r * lin.input.column(k),
+        output: lin.output.row(k) * &e,
+        embed: e,
+        names,
+        groups,
+        controller,
+    }
+}
+
+/// Both planes' states together (pitch first, then yaw): the closed-loop
+/// matrix with the cross-plane terms kept.
+pub fn joint_closed(lin: &Linearization, flight: &Flight, x: &[f64]) -> DMatrix<f64> {
+    let (_, mut sp, _) = slots(flight, Plane::Pitch);
+    let (_, sy, _) = slots(flight, Plane::Yaw);
+    sp.extend(sy);
+    let (e, r) = maps(x, &sp);
+    &r * &lin.closed * &e
+}
+
+/// The largest entry of the Jacobian coupling the two planes (pitch rows
+/// from yaw columns and back), relative to the largest in-plane entry, both
+/// in the planes' own units.
+pub fn cross_coupling(lin: &Linearization, flight: &Flight, x: &[f64]) -> f64 {
+    let (_, sp, _) = slots(flight, Plane::Pitch);
+    let (_, sy, _) = slots(flight, Plane::Yaw);
+    let (ep, rp) = maps(x, &sp);
+    let (ey, ry) = maps(x, &sy);
+    let inner = (&rp * &lin.closed * &ep).amax().max((&ry * &lin.closed * &ey).amax());
+    let cross = (&rp * &lin.closed * &ey).amax().max((&ry * &lin.closed * &ep).amax());
+    cross / inner
+}

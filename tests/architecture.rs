@@ -1,0 +1,89 @@
+//! The invariants of ARCHITECTURE.md that a machine can check, from the
+//! workspace's dependency graph (`cargo tree`, run-time edges only: no
+//! build scripts, no procedural macros, no dev-dependencies).
+
+use std::process::Command;
+
+/// The packages `package` links at run time (names only).
+fn run_time_dependencies(package: &str) -> Vec<String> {
+    let out = Command::new(env!("CARGO"))
+        .args(["tree", "-p", package, "-e", "normal,no-proc-macro", "--prefix", "none", "--offline"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap_or_else(|e| panic!("cargo tree: {e}"));
+    assert!(out.status.success(), "cargo tree -p {package}: {}", String::from_utf8_lossy(&out.stderr));
+    let mut names: Vec<String> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|n| *n != package)
+        .map(str::to_string)
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
+fn workspace_crates(deps: &[String]) -> Vec<&str> {
+    deps.iter().map(String::as_str).filter(|n| n.starts_with("eom")).collect()
+}
+
+/// Nothing that runs at run time depends on the symbolic engine or on the
+/// macro machinery: the FMU binary links the tape and the runtime only.
+#[test]
+fn the_fmu_binary_links_the_tape_and_the_runtime_only() {
+    let deps = run_time_dependencies("eom-fmu");
+    assert_eq!(workspace_crates(&deps), ["eom-runtime", "eom-sparse", "eom-tape"], "{deps:?}");
+    for banned in ["eom-symbolic", "proc-macro2", "quote", "syn"] {
+        assert!(!deps.iter().any(|d| d == banned), "eom-fmu links {banned}: {deps:?}");
+    }
+}
+
+/// The flight knows nothing of its studies, the engine or the command;
+/// the launcher model it flies is compiled once, below it.
+#[test]
+fn the_flight_depends_on_no_study() {
+    let deps = run_time_dependencies("eom-flight");
+    assert_eq!(
+        workspace_crates(&deps),
+        ["eom-launcher", "eom-models", "eom-runtime", "eom-sparse", "eom-tape"],
+        "{deps:?}"
+    );
+}
+
+/// The lower floors have no workspace dependencies; the runtime stands on
+/// them alone, and the engine never reaches the runtime.
+#[test]
+fn the_floors_stand_on_what_is_below_them() {
+    assert_eq!(workspace_crates(&run_time_dependencies("eom-tape")), Vec::<&str>::new());
+    assert_eq!(workspace_crates(&run_time_dependencies("eom-sparse")), Vec::<&str>::new());
+    assert_eq!(workspace_crates(&run_time_dependencies("eom-runtime")), ["eom-sparse", "eom-tape"]);
+    assert_eq!(workspace_crates(&run_time_dependencies("eom-symbolic")), ["eom-sparse", "eom-tape"]);
+}
+
+/// The facade without features is the macro and the runtime: a crate that
+/// compiles models links no engine, flight or FMU code.
+#[test]
+fn the_facade_without_features_is_the_macro_and_the_runtime() {
+    let out = Command::new(env!("CARGO"))
+        .args([
+            "tree",
+            "-p",
+            "eom",
+            "-e",
+            "normal,no-proc-macro",
+            "--prefix",
+            "none",
+            "--offline",
+            "--no-default-features",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap_or_else(|e| panic!("cargo tree: {e}"));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut eom: Vec<&str> =
+        text.lines().filter_map(|l| l.split_whitespace().next()).filter(|n| n.starts_with("eom-")).collect();
+    eom.sort();
+    eom.dedup();
+    assert_eq!(eom, ["eom-runtime", "eom-sparse", "eom-tape"], "{text}");
+}
