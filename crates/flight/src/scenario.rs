@@ -48,7 +48,7 @@ pub struct Scenario {
     /// carried as the TOML table it is, read and checked by the dispersion
     /// study (`eom_studies::dispersion::spec`), which the flight does not
     /// know.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dispersions: Option<toml::Value>,
 }
 

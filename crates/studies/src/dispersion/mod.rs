@@ -138,6 +138,21 @@ fn sha256(text: &str) -> String {
     sha2::Sha256::digest(text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect()
 }
 
+/// The campaign's scenario as TOML, the text its identity is the digest
+/// of: the scenario's tables in their order, then `[dispersions]` as read
+/// (its keys in the order of [`Dispersions`]' fields, whatever order the
+/// file gave them in).
+fn canonical(sc: &Scenario, ds: &Dispersions) -> Result<String, String> {
+    #[derive(serde::Serialize)]
+    struct Canonical<'a> {
+        #[serde(flatten)]
+        scenario: &'a Scenario,
+        dispersions: &'a Dispersions,
+    }
+    let scenario = Scenario { dispersions: None, ..sc.clone() };
+    toml::to_string(&Canonical { scenario: &scenario, dispersions: ds }).map_err(|e| e.to_string())
+}
+
 /// Prepares the campaign of `sc` (which must have `[dispersions]`): checks
 /// it and flies the design flight for the pitch programme.
 pub fn prepare(sc: &Scenario) -> Result<Prepared, FlyError> {
@@ -151,7 +166,7 @@ pub fn prepare(sc: &Scenario) -> Result<Prepared, FlyError> {
     };
     let setup = |message: String| FlyError::Setup { case: ds.case.clone(), message };
     let base = spec::to_value(sc).map_err(setup)?;
-    let canonical = toml::to_string(sc).map_err(|e| setup(e.to_string()))?;
+    let canonical = canonical(sc, &ds).map_err(setup)?;
     let case = sc.cases.iter().find(|c| c.name == ds.case).cloned().ok_or_else(|| setup("no such case".into()))?;
     let steering = eom_flight::run::steering(sc)?;
     Ok(Prepared {
