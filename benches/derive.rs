@@ -14,7 +14,7 @@ use std::hint::black_box;
 
 /// The macro's expansion as it was measured before the Jacobians became an
 /// option: with them (what `eom::model!(file = ..., linearize)` does).
-const LINEARIZE: eom_symbolic::codegen::Options = eom_symbolic::codegen::Options { linearize: true };
+const LINEARIZE: eom_symbolic::emit::Options = eom_symbolic::emit::Options { linearize: true };
 
 const MODELS: [&str; 15] = [
     "models/examples/rigid_body.eom",
@@ -40,19 +40,19 @@ fn derive(c: &mut Criterion) {
     for path in MODELS {
         let src = std::fs::read_to_string(format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"))).unwrap_or_default();
         let name = path.rsplit('/').next().unwrap_or(path).trim_end_matches(".eom");
-        if let Ok(eq) = eom_symbolic::equations::derive_text(&src) {
+        if let Ok(eq) = eom_symbolic::mechanics::derive_text(&src) {
             let k = eq.counts();
-            let code = eom_symbolic::codegen::generate(&eq, LINEARIZE).to_string().len();
+            let code = eom_symbolic::emit::generate(&eq, LINEARIZE).to_string().len();
             println!(
                 "counts {name}: energies tree {} dag {}; equations tree {} dag {}; cse ops {}; generated {} bytes",
                 k.energies.tree, k.energies.dag, k.equations.tree, k.equations.dag, k.cse_ops, code
             );
         }
         g.bench_function(format!("derive/{name}"), |b| {
-            b.iter(|| eom_symbolic::equations::derive_text(black_box(&src)).map(|e| e.nv()))
+            b.iter(|| eom_symbolic::mechanics::derive_text(black_box(&src)).map(|e| e.nv()))
         });
         g.bench_function(format!("codegen/{name}"), |b| {
-            b.iter(|| eom_symbolic::codegen::expand_text(black_box(&src), LINEARIZE).map(|t| t.is_empty()))
+            b.iter(|| eom_symbolic::expand::expand_text(black_box(&src), LINEARIZE).map(|t| t.is_empty()))
         });
     }
     g.finish();

@@ -24,7 +24,7 @@ fn fmu(c: &mut Criterion) {
     let it = Interpreter::from_text(eom::flight::launcher::MODEL_TEXT).expect("launcher derives");
     let point = eom::state::parse_state(&it.eq, &text).expect("state");
     let ex = eom::fmu::exported(&it.eq, &point, 1e-9, eom::fmu::Integrator::Dopri5).expect("export");
-    let tape = eom::symbolic::tape::Tape::from_text(&ex.tape_text, ex.desc.symbols).expect("tape");
+    let tape = eom::symbolic::lower::tape::Tape::from_text(&ex.tape_text, ex.desc.symbols).expect("tape");
     let model = FmuModel::new(ex.desc, tape).expect("model");
     let mut syms = model.start_symbols();
     let x = model.start_state();

@@ -3,11 +3,11 @@
 //! without compiling Rust. `eom eval` and `eom simulate` use it; it goes
 //! through the same derivation as the macro, so both agree.
 
-use crate::state::{Point, nest, velocity_table};
+use crate::state::{Point, nest};
 use eom_runtime::{Energy, EvalError, TapeLayout, TapeModel, TapeSystem, kinematic_check, solve_spd};
-use eom_symbolic::equations::Equations;
 use eom_symbolic::error::Errors;
-use eom_symbolic::tape::Program;
+use eom_symbolic::lower::tape::Program;
+use eom_symbolic::mechanics::equations::Equations;
 use nalgebra::{DMatrix, DVector};
 use serde_json::{Value, json};
 
@@ -36,7 +36,7 @@ pub struct Evaluation {
 impl Interpreter {
     /// Derives a model file's text.
     pub fn from_text(src: &str) -> Result<Interpreter, Errors> {
-        Ok(Interpreter::new(eom_symbolic::equations::derive_text(src)?))
+        Ok(Interpreter::new(eom_symbolic::mechanics::derive_text(src)?))
     }
 
     /// Wraps derived equations: their tape with the layout of their model
@@ -50,7 +50,7 @@ impl Interpreter {
         let layout = TapeLayout {
             symbols: p.symbols().len(),
             time: m.time.0,
-            state_names: states.iter().map(|&s| p.symbol(eom_symbolic::expr::SymId(s)).name.clone()).collect(),
+            state_names: states.iter().map(|&s| p.symbol(eom_symbolic::algebra::expr::SymId(s)).name.clone()).collect(),
             nq: m.coords.elements.len(),
             states,
             norm_groups: eq.norm_groups.clone(),
@@ -91,7 +91,10 @@ impl Interpreter {
             let flat: Vec<f64> = (f.start..f.start + f.len()).map(|k| ev.rates[k]).collect();
             rates.insert(f.name.clone(), nest(&flat, &f.dims));
         }
-        let names: Vec<String> = velocity_table(&self.eq)
+        let names: Vec<String> = self
+            .eq
+            .model
+            .velocity_table()
             .families
             .iter()
             .flat_map(|f| (0..f.len()).map(move |k| f.element_name(k)))
@@ -116,10 +119,10 @@ impl Interpreter {
 }
 
 /// The Jacobians of an interpreted model (see
-/// [`eom_symbolic::linearize`]).
+/// [`eom_symbolic::mechanics::linearize`]).
 pub struct Linearizer {
     eq: Equations,
-    jac: eom_symbolic::linearize::Jacobians,
+    jac: eom_symbolic::mechanics::linearize::Jacobians,
     tape: Program,
     dynamics: Program,
 }
@@ -128,11 +131,11 @@ impl Linearizer {
     /// Derives the Jacobians of a model's equations.
     pub fn new(eq: &Equations) -> Linearizer {
         let mut eq = eq.clone();
-        let jac = eom_symbolic::linearize::jacobians(&mut eq);
-        let tape = eom_symbolic::tape::compile(&eq.model.pool, &jac.outputs()).program();
+        let jac = eom_symbolic::mechanics::linearize::jacobians(&mut eq);
+        let tape = eom_symbolic::lower::tape::compile(&eq.model.pool, &jac.outputs()).program();
         let mut d = eq.mass.clone();
         d.extend(&eq.forces);
-        let dynamics = eom_symbolic::tape::compile(&eq.model.pool, &d).program();
+        let dynamics = eom_symbolic::lower::tape::compile(&eq.model.pool, &d).program();
         Linearizer { eq, jac, tape, dynamics }
     }
 

@@ -16,9 +16,9 @@
 //! declared names may be left out. A missing or extra name, a wrong shape or
 //! a non-finite number is a [`StateError`] naming the key.
 
-use eom_symbolic::equations::Equations;
-use eom_symbolic::expr::SymId;
-use eom_symbolic::model::{Family, Table};
+use eom_symbolic::algebra::expr::SymId;
+use eom_symbolic::elaborate::{Family, Table};
+use eom_symbolic::mechanics::equations::Equations;
 use serde_json::Value;
 use std::fmt;
 
@@ -190,7 +190,7 @@ pub fn parse_state(eq: &Equations, text: &str) -> Result<Point, StateErrors> {
     read("parameter_rates", &varying, &|k| m.param_rates[k].clone(), Some(&|f: &Family| f.varying.unwrap_or(1)));
     read("inputs", &m.inputs, &|k| vec![m.inputs.elements[k].sym], None);
     read("coordinates", &m.coords, &|k| vec![m.coords.elements[k].sym], None);
-    let vel = velocity_table(eq);
+    let vel = eq.model.velocity_table();
     read("velocities", &vel, &|k| vec![m.velocities[k].sym], None);
     if errors.is_empty() { Ok(Point { values, t }) } else { Err(StateErrors(errors)) }
 }
@@ -228,7 +228,7 @@ pub fn to_json(eq: &Equations, point: &Point) -> Value {
         }),
     );
     put("coordinates", section(&m.coords, &|k| serde_json::json!(at(m.coords.elements[k].sym))));
-    let vel = velocity_table(eq);
+    let vel = eq.model.velocity_table();
     put("velocities", section(&vel, &|k| serde_json::json!(at(m.velocities[k].sym))));
     put("inputs", section(&m.inputs, &|k| serde_json::json!(at(m.inputs.elements[k].sym))));
     Value::Object(top)
@@ -242,31 +242,6 @@ fn nest_values(flat: &[Value], dims: &[usize]) -> Value {
             Value::Array((0..n).map(|i| nest_values(&flat[i * per..(i + 1) * per], rest)).collect())
         }
     }
-}
-
-/// The velocities of a model as families keyed like state files: the
-/// quasi-velocity families, then the families of coordinates that keep
-/// their ordinary velocities (flat indices into the velocity list).
-pub fn velocity_table(eq: &Equations) -> Table {
-    let m = &eq.model;
-    let mut t = Table::default();
-    let mut next = 0usize;
-    for f in &m.quasi.families {
-        let mut g = f.clone();
-        g.start = next;
-        next += g.len();
-        t.families.push(g);
-    }
-    for f in &m.coords.families {
-        let ordinary = (f.start..f.start + f.len()).all(|c| m.velocities.iter().any(|v| v.coord == Some(c)));
-        if ordinary {
-            let mut g = f.clone();
-            g.start = next;
-            next += g.len();
-            t.families.push(g);
-        }
-    }
-    t
 }
 
 fn number(v: &Value, key: &str) -> Result<f64, StateError> {
@@ -384,7 +359,7 @@ mod tests {
         let src = "model R { index k in 0..2; parameters { m, L(t, 2), c[k] } inputs { F }
             coordinates { x, th[k] } kinetic = 1/2*m*der(x)^2 + sum(k: 1/2*m*L^2*der(th[k])^2);
             dissipation = sum(k: 1/2*c[k]*der(th[k])^2); forces { x: F } }";
-        let eq = eom_symbolic::equations::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+        let eq = eom_symbolic::mechanics::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
         let text = r#"{ "t": 1.5, "parameters": {"m": 2.0, "L": 0.7, "c": [0.1, 0.2]},
             "parameter_rates": {"L": [0.01, -0.002]}, "inputs": {"F": 3.0},
             "coordinates": {"x": 1.0, "th": [0.1, -0.2]}, "velocities": {"x": 0.5, "th": [0.0, 0.3]} }"#;
@@ -402,7 +377,7 @@ mod tests {
     fn every_problem_of_a_state_file_is_reported() {
         let src = "model R { index k in 0..2; parameters { m, c[k] } coordinates { x, th[k] }
             kinetic = 1/2*m*der(x)^2 + sum(k: 1/2*m*der(th[k])^2); dissipation = sum(k: c[k]*der(th[k])^2); }";
-        let eq = eom_symbolic::equations::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+        let eq = eom_symbolic::mechanics::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
         let text = r#"{ "t": "soon", "parameters": {"c": [0.1], "mass": 1},
             "coordinates": {"x": 1.0, "th": [0.1, null]}, "extra": 3 }"#;
         let e = parse_state(&eq, text).err().unwrap_or_else(|| panic!("accepted"));
@@ -420,7 +395,7 @@ mod tests {
         assert_eq!(duplicate_keys(text), ["parameters.m", "parameters.c[0].a", "t"]);
         assert!(duplicate_keys(r#"{"a": {"b": 1}, "b": {"b": 2}}"#).is_empty());
         let src = "model R { parameters { m } coordinates { x } kinetic = 1/2*m*der(x)^2; }";
-        let eq = eom_symbolic::equations::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+        let eq = eom_symbolic::mechanics::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
         let text = r#"{"parameters": {"m": 1, "m": 2}, "coordinates": {"x": 0}, "velocities": {"x": 0}}"#;
         let e = parse_state(&eq, text).err().map(|e| e.to_string()).unwrap_or_default();
         assert_eq!(e, "state file: `parameters.m`: given twice (JSON keeps only the last)");

@@ -23,10 +23,10 @@
 //! the inertia rates der(Ixx), der(Iyy), der(Izz) are not (the paper's İ).
 
 use crate::common::*;
-use eom_symbolic::equations::Equations;
-use eom_symbolic::expr::{ExprId, Pool, SymKind};
-use eom_symbolic::series::truncated_equations;
-use eom_symbolic::tape::eval_expr;
+use eom_symbolic::algebra::expr::{ExprId, Pool, SymKind};
+use eom_symbolic::lower::tape::eval_expr;
+use eom_symbolic::mechanics::equations::Equations;
+use eom_symbolic::mechanics::truncate::truncated_equations;
 use std::collections::HashMap;
 
 const NJ: usize = 2;

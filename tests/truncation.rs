@@ -2,15 +2,15 @@
 //! a linearization done by hand, and the ε² behaviour of what it drops.
 
 use crate::common::*;
-use eom_symbolic::expr::SymKind;
-use eom_symbolic::series::truncated_equations;
-use eom_symbolic::tape::eval_expr;
+use eom_symbolic::algebra::expr::SymKind;
+use eom_symbolic::lower::tape::eval_expr;
+use eom_symbolic::mechanics::truncate::truncated_equations;
 
 const SMALL: [&str; 4] = ["psi", "w", "q", "theta"];
 
 /// Random values of every symbol of a pool (coordinates and velocities in
 /// [−1, 1], parameters and the rest in [0.5, 2]).
-fn random_values(pool: &eom_symbolic::expr::Pool, rng: &mut Rng) -> Vec<f64> {
+fn random_values(pool: &eom_symbolic::algebra::expr::Pool, rng: &mut Rng) -> Vec<f64> {
     pool.symbols()
         .iter()
         .map(|s| match s.kind {

@@ -9,7 +9,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 /// Tokens spliced into inputs besides the item keywords
-/// ([`eom_symbolic::parse::KEYWORDS`]): calls and operators of the
+/// ([`eom_symbolic::syntax::parse::KEYWORDS`]): calls and operators of the
 /// language, JSON and TOML punctuation, and extreme numbers.
 const DICTIONARY: &[&str] = &[
     "model",
@@ -162,7 +162,7 @@ pub fn once(rng: &mut ChaCha8Rng, s: &str) -> String {
         }
         // Insert a token of the dictionary or an item keyword.
         3 | 4 => {
-            let keywords = &eom_symbolic::parse::KEYWORDS;
+            let keywords = &eom_symbolic::syntax::parse::KEYWORDS;
             let k = rng.random_range(0..DICTIONARY.len() + keywords.len());
             let tok = if k < DICTIONARY.len() { DICTIONARY[k] } else { keywords[k - DICTIONARY.len()] };
             let at = boundary(&s, rng.random_range(0..=s.len()));

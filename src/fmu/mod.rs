@@ -18,7 +18,7 @@ pub mod xml;
 use crate::state::Point;
 pub use eom_fmu::description::Integrator;
 use eom_fmu::description::{DESCRIPTION_FILE, TAPE_FILE};
-use eom_symbolic::equations::Equations;
+use eom_symbolic::mechanics::equations::Equations;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 pub use variables::{Exported, exported};
@@ -114,7 +114,7 @@ mod tests {
     use crate::state::parse_state;
     use eom_fmu::instance::{Instance, Kind};
     use eom_fmu::model::FmuModel;
-    use eom_symbolic::tape::Tape;
+    use eom_symbolic::lower::tape::Tape;
 
     fn instance(model: &str, state: &str, kind: Kind) -> Instance {
         instance_with(model, state, kind, Integrator::Dopri5)

@@ -23,10 +23,10 @@
 //! * `eom.tolerance`: the co-simulation integrator's relative and absolute
 //!   tolerance (tunable parameter).
 
-use crate::state::{Point, velocity_table};
+use crate::state::Point;
 use eom_fmu::description::{Description, FORMAT, Integrator, Role, Variable};
-use eom_symbolic::equations::Equations;
-use eom_symbolic::expr::{Node, SymId};
+use eom_symbolic::algebra::expr::{Node, SymId};
+use eom_symbolic::mechanics::equations::Equations;
 use sha2::Digest;
 use std::collections::HashMap;
 
@@ -84,7 +84,7 @@ pub fn exported(eq: &Equations, point: &Point, tolerance: f64, integrator: Integ
     for (k, c) in m.coords.elements.iter().enumerate() {
         state_var.push(push(&mut vars, coord_names[k].clone(), Role::State(k), Some(at(c.sym)), "coordinate"));
     }
-    let vel_table = velocity_table(eq);
+    let vel_table = eq.model.velocity_table();
     let vel_names: Vec<String> =
         vel_table.families.iter().flat_map(|f| (0..f.len()).map(move |k| f.element_name(k))).collect();
     for (j, v) in m.velocities.iter().enumerate() {
@@ -184,7 +184,7 @@ pub fn exported(eq: &Equations, point: &Point, tolerance: f64, integrator: Integ
     for (j, v) in m.velocities.iter().enumerate() {
         sym_var.insert(v.sym, state_var[nq + j]);
     }
-    let deps = |roots: &[eom_symbolic::expr::ExprId]| -> Vec<usize> {
+    let deps = |roots: &[eom_symbolic::algebra::expr::ExprId]| -> Vec<usize> {
         let mut d: Vec<usize> = pool.symbols_in(roots).iter().filter_map(|s| sym_var.get(s).copied()).collect();
         d.sort_unstable();
         d.dedup();

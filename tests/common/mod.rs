@@ -3,7 +3,7 @@
 
 use eom::interp::{Evaluation, Interpreter};
 use eom::state::Point;
-use eom_symbolic::expr::SymKind;
+use eom_symbolic::algebra::expr::SymKind;
 
 /// A small deterministic generator (xorshift64*), so tests need no seed
 /// handling and fail reproducibly.
@@ -87,7 +87,7 @@ pub fn struct_values(
 ) -> (serde_json::Value, serde_json::Value, serde_json::Value, Vec<f64>, Vec<f64>) {
     use eom::state::nest;
     let m = &it.eq.model;
-    let get = |s: eom_symbolic::expr::SymId| pt.values[s.0 as usize];
+    let get = |s: eom_symbolic::algebra::expr::SymId| pt.values[s.0 as usize];
     let mut params = serde_json::Map::new();
     let mut rates = serde_json::Map::new();
     for f in &m.params.families {
@@ -232,7 +232,9 @@ pub fn compiled_matches_interpreter<M: eom::Model<NQ, NV>, const NQ: usize, cons
 /// The full equations `M der(w) − f`, one expression per velocity, with the
 /// acceleration symbols `der(w)` that `truncated_equations` created (call it
 /// first).
-pub fn full_equations(eq: &mut eom_symbolic::equations::Equations) -> Vec<eom_symbolic::expr::ExprId> {
+pub fn full_equations(
+    eq: &mut eom_symbolic::mechanics::equations::Equations,
+) -> Vec<eom_symbolic::algebra::expr::ExprId> {
     let nv = eq.nv();
     let acc_syms: Vec<_> = eq
         .model

@@ -3,7 +3,7 @@
 
 use crate::error::{FlyError, io};
 use crate::scenario::{MODEL_BENDING, MODEL_MODES, MODEL_TANKS};
-use crate::sim::{DELTA_P, Diagnostics, ETA_Y, PSI_Z, U};
+use crate::sim::{DELTA_P, Diagnostics, E0, ETA_Y, PSI_Z, U, XN};
 use eom_runtime::attitude::euler_321;
 use eom_runtime::{CsvRecorder, Stats};
 use std::path::{Path, PathBuf};
@@ -90,16 +90,16 @@ pub fn flight_path_angle(v: &nalgebra::Vector3<f64>, theta: f64) -> f64 {
 /// One row of the CSV file (the [`columns`]) at `(t, x)` with `d`.
 pub fn row(t: f64, x: &[f64], d: &Diagnostics) -> Vec<f64> {
     let deg = f64::to_degrees;
-    let (phi, theta, psi) = euler_321([x[3], x[4], x[5], x[6]]);
+    let (phi, theta, psi) = euler_321([x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]]);
     let v = d.velocity_ned;
     let gamma = flight_path_angle(&v, theta);
     let s = &d.slosh;
     let mut r = vec![
         t,
         d.altitude,
-        x[0],
-        x[1],
-        x[2],
+        x[XN],
+        x[XN + 1],
+        x[XN + 2],
         v.x,
         v.y,
         v.z,

@@ -9,13 +9,15 @@
 use crate::environment::wind::Wind;
 use serde::{Deserialize, Serialize};
 
-/// Slosh modes per tank, tanks and bending modes per plane of the compiled
-/// launcher model (`models/launcher.eom`).
-pub const MODEL_TANKS: usize = 2;
+/// Tanks, slosh modes per tank and bending modes per plane of the compiled
+/// launcher model (`models/launcher.eom`), from its generated layout: the
+/// index ranges of its pitch slosh angles `psi_z[j, k]` and bending
+/// coordinates `eta_y[i]`.
+pub const MODEL_TANKS: usize = crate::launcher::Launcher::Q_PSI_Z.dim(0);
 /// See [`MODEL_TANKS`].
-pub const MODEL_MODES: usize = 3;
+pub const MODEL_MODES: usize = crate::launcher::Launcher::Q_PSI_Z.dim(1);
 /// See [`MODEL_TANKS`].
-pub const MODEL_BENDING: usize = 2;
+pub const MODEL_BENDING: usize = crate::launcher::Launcher::Q_ETA_Y.dim(0);
 
 /// A scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

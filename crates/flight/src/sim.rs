@@ -59,23 +59,57 @@ use crate::vehicle::schedule::{Rated, Schedule, q};
 use eom_runtime::{Energy, EvalError, Model, System};
 use nalgebra::{Quaternion, SMatrix, SVector, UnitQuaternion, Vector3};
 
-/// Coordinates of the launcher model.
-pub const NQ: usize = 23;
+/// Coordinates of the launcher model (its generated layout).
+pub const NQ: usize = Launcher::NQ;
 /// Velocities of the launcher model.
-pub const NV: usize = 22;
+pub const NV: usize = Launcher::NV;
 /// Whole flight state: model state, the two gimbal angles and the two
 /// integrated attitude errors.
 pub const NX: usize = NQ + NV + 4;
+/// Index of the position's north component `xn` in the state (east `yn`
+/// and down `zn` follow).
+pub const XN: usize = Launcher::Q_XN.offset;
+/// Index of the attitude quaternion's scalar part `e0` in the state
+/// (`e1`, `e2`, `e3` follow).
+pub const E0: usize = Launcher::Q_E0.offset;
 /// Index of the first velocity (u) in the state.
-pub const U: usize = NQ;
+pub const U: usize = NQ + Launcher::W_U.offset;
 /// Index of the first pitch slosh angle ψ_z[0,0] in the state.
-pub const PSI_Z: usize = 7;
+pub const PSI_Z: usize = Launcher::Q_PSI_Z.offset;
 /// Index of the first yaw slosh angle ψ_y[0,0].
-pub const PSI_Y: usize = PSI_Z + MODEL_TANKS * MODEL_MODES;
+pub const PSI_Y: usize = Launcher::Q_PSI_Y.offset;
 /// Index of the first bending coordinate η_y[0].
-pub const ETA_Y: usize = PSI_Y + MODEL_TANKS * MODEL_MODES;
+pub const ETA_Y: usize = Launcher::Q_ETA_Y.offset;
 /// Index of the first bending coordinate η_z[0].
-pub const ETA_Z: usize = ETA_Y + MODEL_BENDING;
+pub const ETA_Z: usize = Launcher::Q_ETA_Z.offset;
+/// The velocity (index into `w`) of coordinate `c`, one of the slosh and
+/// bending coordinates (index `PSI_Z` on): they keep their ordinary
+/// velocities, in coordinate order, after the quasi-velocities.
+pub const fn velocity_of(c: usize) -> usize {
+    Launcher::W_PSI_Z.offset + (c - PSI_Z)
+}
+
+/// The coordinate of velocity `v` (index into `w`), from `W_PSI_Z` on:
+/// the inverse of [`velocity_of`].
+pub const fn coordinate_of(v: usize) -> usize {
+    PSI_Z + (v - Launcher::W_PSI_Z.offset)
+}
+
+// The position's and the quaternion's components are adjacent, and the
+// ordinary velocities follow their coordinates' order, so that
+// `velocity_of` holds for every slosh and bending coordinate.
+const _: () = {
+    assert!(Launcher::Q_YN.offset == XN + 1 && Launcher::Q_ZN.offset == XN + 2);
+    assert!(Launcher::Q_E1.offset == E0 + 1 && Launcher::Q_E2.offset == E0 + 2 && Launcher::Q_E3.offset == E0 + 3);
+    assert!(Launcher::W_V.offset == Launcher::W_U.offset + 1 && Launcher::W_R.offset == Launcher::W_U.offset + 5);
+    let (q, w) = (Launcher::Q_PSI_Z.offset, Launcher::W_PSI_Z.offset);
+    assert!(Launcher::Q_PSI_Y.offset - q == Launcher::W_PSI_Y.offset - w);
+    assert!(Launcher::Q_ETA_Y.offset - q == Launcher::W_ETA_Y.offset - w);
+    assert!(Launcher::Q_ETA_Z.offset - q == Launcher::W_ETA_Z.offset - w);
+    assert!(Launcher::Q_ETA_Z.offset + Launcher::Q_ETA_Z.len() == NQ);
+    assert!(Launcher::W_ETA_Z.offset + Launcher::W_ETA_Z.len() == NV);
+};
+
 /// Index of the pitch gimbal angle in the state.
 pub const DELTA_P: usize = NQ + NV;
 /// Index of the integrated pitch attitude error in the state.
@@ -210,7 +244,7 @@ impl Flight {
         let vehicle = crate::vehicle::mass_model(sc).map_err(|e| e.to_string())?;
         let mut schedule = Schedule::new(&vehicle, sc.flight.duration).map_err(|e| e.to_string())?;
         let mut locked = [false; NV];
-        let slosh = 6..6 + 2 * MODEL_TANKS * MODEL_MODES;
+        let slosh = velocity_of(PSI_Z)..velocity_of(ETA_Y);
         let quasi_static: [bool; MODEL_BENDING] =
             std::array::from_fn(|b| case.elasticity && case.quasi_static_modes.contains(&b));
         for (i, l) in locked.iter_mut().enumerate() {
@@ -282,7 +316,7 @@ impl Flight {
     pub fn initial_state(&self) -> Vec<f64> {
         let mut x = vec![0.0; NX];
         let e = UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2, self.azimuth);
-        x[3..7].copy_from_slice(&[e.w, e.i, e.j, e.k]);
+        x[E0..E0 + 4].copy_from_slice(&[e.w, e.i, e.j, e.k]);
         x
     }
 
@@ -428,7 +462,7 @@ impl Flight {
         p: &LauncherParameters,
         g_ned: &Vector3<f64>,
     ) -> SloshLoads {
-        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]));
         let v_body = Vector3::new(x[U], x[U + 1], x[U + 2]);
         let om = Vector3::new(x[U + 3], x[U + 4], x[U + 5]);
         let body = BodyMotion {
@@ -442,8 +476,7 @@ impl Flight {
         let bobs = (0..MODEL_TANKS).flat_map(|j| (0..MODEL_MODES).map(move |k| (j, k))).map(|(j, k)| {
             let i = self.schedule.slosh(j, k);
             let (iz, iy) = (PSI_Z + j * MODEL_MODES + k, PSI_Y + j * MODEL_MODES + k);
-            // velocity 6 + n is the rate of coordinate 7 + n
-            let angle = |c: usize| Rates { value: x[c], rate: x[NQ + c - 1], rate2: acc[c - 1] };
+            let angle = |c: usize| Rates { value: x[c], rate: x[NQ + velocity_of(c)], rate2: acc[velocity_of(c)] };
             // the hinge's elastic displacement Σ Φ η, rate and acceleration
             // (a quasi-static mode's rate and acceleration are zero)
             let elastic = [0, 1, 2].map(|n| {
@@ -451,7 +484,7 @@ impl Flight {
                     (0..MODEL_BENDING)
                         .map(|b| {
                             let c = first + b;
-                            phi[b] * [eta[b], x[NQ + c - 1], acc[c - 1]][n]
+                            phi[b] * [eta[b], x[NQ + velocity_of(c)], acc[velocity_of(c)]][n]
                         })
                         .sum()
                 };
@@ -473,7 +506,7 @@ impl Flight {
     /// What the loop holds fixed at `(t, x)` ([`Frozen`]), and gravity,
     /// m/s², NED. `s` is the schedule at `t`.
     pub fn frozen(&self, t: f64, x: &[f64], s: &[Rated]) -> (Frozen, Vector3<f64>) {
-        let (altitude, g_ned) = self.earth.altitude_and_gravity(&Vector3::new(x[0], x[1], x[2]));
+        let (altitude, g_ned) = self.earth.altitude_and_gravity(&Vector3::new(x[XN], x[XN + 1], x[XN + 2]));
         let air = us76(altitude);
         let wind_ned = self.wind.at(altitude);
         let x_cm = s[q::CM].value;
@@ -502,7 +535,7 @@ impl Flight {
                 }
             }
         }
-        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]));
         let v_air_ned = att.transform_vector(&Vector3::new(x[U], x[U + 1], x[U + 2])) - wind_ned;
         f.command = self.steering.command(t, &v_air_ned, g_ned.norm(), self.azimuth);
         (f, g_ned)
@@ -511,7 +544,7 @@ impl Flight {
     /// The loop's part of the flight state `x`.
     pub fn loop_state(x: &[f64]) -> LoopState<f64> {
         LoopState {
-            attitude: Quaternion::new(x[3], x[4], x[5], x[6]),
+            attitude: Quaternion::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]),
             velocity: Vector3::new(x[U], x[U + 1], x[U + 2]),
             omega: Vector3::new(x[U + 3], x[U + 4], x[U + 5]),
             eta_y: std::array::from_fn(|b| x[ETA_Y + b]),
@@ -542,7 +575,7 @@ impl Flight {
     /// state; the model sees the unit quaternion (the state's drifts slowly
     /// between renormalizations, see `project`).
     pub fn model_state(x: &[f64]) -> (SVector<f64, NQ>, SVector<f64, NV>) {
-        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6]));
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]));
         let mut qv = SVector::<f64, NQ>::from_column_slice(&x[..NQ]);
         qv.fixed_rows_mut::<4>(3).copy_from_slice(&[att.w, att.i, att.j, att.k]);
         (qv, SVector::<f64, NV>::from_column_slice(&x[NQ..NQ + NV]))
@@ -732,7 +765,7 @@ impl System for Flight {
                     x[NQ + i] = 0.0;
                     changed = true;
                 }
-                let coord = i + 1; // velocities 6.. ↔ coordinates 7..
+                let coord = coordinate_of(i);
                 if i >= 6 && x[coord] != 0.0 {
                     x[coord] = 0.0;
                     changed = true;

@@ -4,8 +4,9 @@
 //! point at the offending token (inline) or name `file:line:column` (file).
 //! On error it also emits stub items so that one mistake gives one error.
 
-use eom_symbolic::codegen::{Failure, Options, expand_text, expand_tokens};
+use eom_symbolic::emit::Options;
 use eom_symbolic::error::{Errors, Loc};
+use eom_symbolic::expand::{Failure, expand_text, expand_tokens};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 
@@ -20,7 +21,7 @@ use quote::quote;
 ///
 /// `linearize` asks for the inherent `jacobian_terms` and `linearize`
 /// (symbolic Jacobians of the right side); without it they are not
-/// generated. Jacobians of more than `eom_symbolic::codegen::TAPE_OPS`
+/// generated. Jacobians of more than `eom_symbolic::emit::jacobians::TAPE_OPS`
 /// operations (the launcher's) are not compiled: the generated function
 /// evaluates their tape, which the macro writes as a string constant.
 #[proc_macro]

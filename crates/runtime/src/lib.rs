@@ -11,6 +11,7 @@
 //! * [`integrate`]: fixed-step RK4, adaptive Dormand–Prince 5(4) and an
 //!   implicit L-stable ESDIRK behind one function, with failures that report the
 //!   time and the state;
+//! * [`layout`]: where a compiled model's families lie in its state;
 //! * [`attitude`]: quaternion to direction cosines and 3-2-1 Euler angles;
 //! * [`record`]: CSV output written atomically (temporary file and rename);
 //! * [`tape_model`]: a model evaluated from its tape (the interpreter and
@@ -22,8 +23,10 @@
 pub mod attitude;
 pub mod cpu;
 pub mod elimination;
+pub mod energy;
 pub mod error;
 pub mod integrate;
+pub mod layout;
 pub mod linsolve;
 pub mod model;
 pub mod record;
@@ -47,6 +50,7 @@ pub use tape_model::{TapeLayout, TapeModel, TapeSystem};
 /// `eom` facade); not part of the public API.
 #[doc(hidden)]
 pub mod __private {
+    pub use crate::layout::{Family as LayoutFamily, Layout};
     pub use crate::{
         Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, accelerations_planned,
         kinematic_check, solve_planned,

@@ -1,23 +1,12 @@
 //! The trait generated models implement, and its adapter to [`System`].
 
 use crate::elimination::Elimination;
+pub use crate::energy::Energy;
 use crate::error::EvalError;
 use crate::linsolve::solve_spd;
 use crate::system::System;
 use nalgebra::{SMatrix, SVector};
 use serde::{Serialize, de::DeserializeOwned};
-
-/// Kinetic energy T (J), potential energy U (J) and Rayleigh dissipation
-/// function D (W; the dissipated power is 2D for viscous damping).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
-pub struct Energy {
-    /// Kinetic energy T, J.
-    pub kinetic: f64,
-    /// Potential energy U, J.
-    pub potential: f64,
-    /// Rayleigh dissipation function D, W.
-    pub dissipation: f64,
-}
 
 /// Below this the kinematic singularity measure is a singular attitude
 /// (gimbal lock): for 3-2-1 Euler angles the measure is `cos θ`, so the

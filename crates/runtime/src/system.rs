@@ -1,7 +1,7 @@
 //! The first-order system integrators work on.
 
+use crate::energy::Energy;
 use crate::error::EvalError;
-use crate::model::Energy;
 
 /// `der(x) = F(t, x)` with `x = (q, w)`: coordinates first, then velocities.
 pub trait System {

@@ -3,8 +3,9 @@
 //! is now either derived correctly or refused with one clear error at its
 //! place, naming the limit and how to raise it.
 
-use eom_symbolic::equations::{Equations, derive_text};
-use eom_symbolic::tape::eval_expr;
+use eom_symbolic::lower::tape::eval_expr;
+use eom_symbolic::mechanics::derive_text;
+use eom_symbolic::mechanics::equations::Equations;
 
 fn errors(src: &str) -> String {
     match derive_text(src) {

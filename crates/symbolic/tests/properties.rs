@@ -2,11 +2,11 @@
 //! canonical construction and expansion preserve the value, and symbolic
 //! derivatives agree with central finite differences.
 
-use eom_symbolic::diff::partial_once;
-use eom_symbolic::expr::{ExprId, Func, Pool, SymKind};
+use eom_symbolic::algebra::diff::partial_once;
+use eom_symbolic::algebra::expr::{ExprId, Func, Pool, SymKind};
+use eom_symbolic::algebra::simplify::{ExpandMemo, FactorMemo, expand, factor};
+use eom_symbolic::lower::tape::eval_expr;
 use eom_symbolic::num::Num;
-use eom_symbolic::simplify::{ExpandMemo, FactorMemo, expand, factor};
-use eom_symbolic::tape::eval_expr;
 use proptest::prelude::*;
 
 /// An expression tree evaluated independently of the engine.

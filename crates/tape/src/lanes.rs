@@ -1,6 +1,6 @@
 //! Values of one operation over the members of an index family, side by
 //! side: what a large generated evaluation computes where its tape repeats
-//! one operation for every bob, mode or link (`eom_symbolic::lanes` finds
+//! one operation for every bob, mode or link (`eom_symbolic::lower::lanes` finds
 //! those operations).
 //!
 //! [`Lanes`] is four doubles with the arithmetic applied lane by lane: each

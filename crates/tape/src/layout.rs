@@ -1,6 +1,6 @@
 //! The output layout of an equations-of-motion tape: what the values of
 //! one evaluation mean. The symbolic engine writes its tapes' outputs in
-//! this order (`eom_symbolic::equations::Equations::outputs`); every
+//! this order (`eom_symbolic::mechanics::equations::Equations::outputs`); every
 //! evaluator of such a tape (the runtime's `TapeModel`, the FMUs, the
 //! interpreter) reads them through [`split_outputs`].
 //!

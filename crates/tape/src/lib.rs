@@ -12,6 +12,7 @@ pub mod func;
 pub mod lanes;
 pub mod layout;
 pub mod num;
+pub mod power;
 pub mod program;
 pub mod tape;
 pub mod trig;

@@ -14,65 +14,8 @@
 
 use crate::func::Func;
 use crate::num::Num;
+use crate::power::Power;
 use crate::tape::{Op, Tape};
-
-/// How a factor's exponent is applied, decided once from the exponent
-/// (also [`crate::tape::pow_num`]'s arithmetic).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Power {
-    /// `x`.
-    One,
-    /// `x·x`.
-    Square,
-    /// `1/x`.
-    Inverse,
-    /// `x.powi(n)`.
-    Int(i32),
-    /// `√x`.
-    Sqrt,
-    /// `1/√x`.
-    InverseSqrt,
-    /// `(√x)^n`, the exponent `n/2`.
-    HalfInt(i32),
-    /// `x.powf(k)`.
-    Real(f64),
-}
-
-impl Power {
-    pub(crate) fn of(k: Num) -> Power {
-        if let Some(n) = k.as_int() {
-            return match n {
-                1 => Power::One,
-                2 => Power::Square,
-                -1 => Power::Inverse,
-                _ => Power::Int(n as i32),
-            };
-        }
-        if k == Num::rat(1, 2) {
-            return Power::Sqrt;
-        }
-        if k == Num::rat(-1, 2) {
-            return Power::InverseSqrt;
-        }
-        if let Num::Rat(n, 2) = k {
-            return Power::HalfInt(n as i32);
-        }
-        Power::Real(k.to_f64())
-    }
-
-    pub(crate) fn apply(self, x: f64) -> f64 {
-        match self {
-            Power::One => x,
-            Power::Square => x * x,
-            Power::Inverse => 1.0 / x,
-            Power::Int(n) => x.powi(n),
-            Power::Sqrt => x.sqrt(),
-            Power::InverseSqrt => 1.0 / x.sqrt(),
-            Power::HalfInt(n) => x.sqrt().powi(n),
-            Power::Real(k) => x.powf(k),
-        }
-    }
-}
 
 /// One instruction; operands are earlier slots, a sum's terms and a
 /// product's factors the next ones of their arrays, up to `end`.

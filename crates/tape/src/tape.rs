@@ -1,12 +1,13 @@
 //! A straight-line program ("tape"): each operation writes one slot from
 //! earlier slots, symbol values and constants; the symbolic engine builds
 //! it from the common-subexpression-eliminated equations
-//! (`eom_symbolic::tape`), the interpreter and the FMUs evaluate it, and so
+//! (`eom_symbolic::lower::tape`), the interpreter and the FMUs evaluate it, and so
 //! do generated functions too large to compile well (a model's Jacobians:
-//! `eom_symbolic::codegen`), which carry it as text.
+//! `eom_symbolic::emit`), which carry it as text.
 
 use crate::func::Func;
 use crate::num::Num;
+pub use crate::power::pow_num;
 
 /// Names one symbol: an index into the symbol values a tape is evaluated
 /// with.
@@ -229,12 +230,4 @@ impl Tape {
         }
         Err("the tape ends without its `out` line".into())
     }
-}
-
-/// `x^k` for a numeric exponent, the way generated code computes it:
-/// integer powers by `powi` (`x`, `x·x` and `1/x` for 1, 2 and −1), halves
-/// by `sqrt`, the rest by `powf` (the classification of
-/// [`crate::program`]'s factors, here for one value).
-pub fn pow_num(x: f64, k: Num) -> f64 {
-    crate::program::Power::of(k).apply(x)
 }

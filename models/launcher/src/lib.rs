@@ -1,7 +1,7 @@
 //! The launcher model of `models/launcher.eom` (2 tanks × 3 slosh modes × 2
 //! planes, 2 bending modes per plane), compiled by the macro with its
 //! Jacobians (`linearize`, for the frozen-time stability analysis; above
-//! `eom_symbolic::codegen::TAPE_OPS` operations, as the launcher's are,
+//! `eom_symbolic::emit::jacobians::TAPE_OPS` operations, as the launcher's are,
 //! they are carried as a tape and evaluated, not compiled).
 //!
 //! A crate of its own so that the generated functions compile once: the

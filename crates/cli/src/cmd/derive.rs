@@ -3,8 +3,35 @@
 
 use super::{Fail, emit, load};
 use eom::interp::Interpreter;
-use eom_symbolic::print::{Syntax, latex_name, render};
+use eom_symbolic::algebra::print::{Syntax, latex_name, render};
 use std::path::Path;
+
+use std::path::PathBuf;
+
+/// The command line of `eom derive`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Model file (*.eom).
+    pub model: PathBuf,
+    /// Print LaTeX instead of text.
+    #[arg(long)]
+    pub latex: bool,
+    /// Also print the symbolic Jacobians of der(x) = F(x, u, t).
+    #[arg(long)]
+    pub linearize: bool,
+    /// Also print the equations truncated in these small quantities
+    /// (comma-separated family names; overrides the model's `small` block).
+    #[arg(long, value_delimiter = ',')]
+    pub small: Option<Vec<String>>,
+    /// Truncation order (default: the model's, else 1).
+    #[arg(long)]
+    pub order: Option<usize>,
+    /// Print only the truncated equations (of --small or the model's
+    /// `small` block), long ones broken into lines of about 100
+    /// characters, not the full equations first.
+    #[arg(long)]
+    pub truncated_only: bool,
+}
 
 /// Runs `eom derive`.
 pub fn run(
@@ -119,7 +146,7 @@ fn describe(it: &Interpreter, syntax: Syntax) -> String {
 /// The symbolic Jacobians of `eom derive --linearize`.
 fn describe_jacobians(it: &Interpreter, syntax: Syntax) -> String {
     let mut eq = it.eq.clone();
-    let jac = eom_symbolic::linearize::jacobians(&mut eq);
+    let jac = eom_symbolic::mechanics::linearize::jacobians(&mut eq);
     let p = eq.pool();
     let show = |e| render(p, e, syntax);
     let m = &eq.model;
@@ -165,7 +192,8 @@ fn describe_jacobians(it: &Interpreter, syntax: Syntax) -> String {
 /// The truncated equations of `eom derive --small ... --order N`.
 fn describe_truncated(it: &Interpreter, small: &[String], order: usize, syntax: Syntax) -> Result<String, Fail> {
     let mut eq = it.eq.clone();
-    let eqs = eom_symbolic::series::truncated_equations(&mut eq, small, order).map_err(|e| Fail(2, e.to_string()))?;
+    let eqs = eom_symbolic::mechanics::truncate::truncated_equations(&mut eq, small, order)
+        .map_err(|e| Fail(2, e.to_string()))?;
     let p = eq.pool();
     let mut s = format!("\nequations to order {order} in {} (M der(w) − f = 0, each term once):\n", small.join(", "));
     if syntax == Syntax::Latex {

@@ -8,6 +8,54 @@ use eom::studies::dispersion::table::{Row, Status};
 use eom::studies::dispersion::{self, Report};
 use std::path::{Path, PathBuf};
 
+/// The command line of `eom merge`.
+#[derive(clap::Args)]
+pub struct MergeArgs {
+    /// Shard folders written by `eom disperse --shard`.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(long, default_value = "out-merge")]
+    pub out: PathBuf,
+    /// No summary table.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The command line of `eom disperse`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML) with a [dispersions] table; default: the
+    /// paper's launcher, built in, with its documented dispersions.
+    pub scenario: Option<PathBuf>,
+    /// Runs in the whole campaign.
+    #[arg(long)]
+    pub runs: u64,
+    /// Seed: run I draws from ChaCha8 (seed) on stream I.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Fly shard K of N (from 0): runs ⌊K·runs/N⌋ to ⌊(K+1)·runs/N⌋.
+    /// Default: from SLURM_ARRAY_TASK_ID/_COUNT (or _MIN/_MAX) or
+    /// JOB_COMPLETION_INDEX with --shards; else the whole campaign.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// The shard count of a Kubernetes indexed Job (its completions).
+    #[arg(long)]
+    pub shards: Option<u64>,
+    /// Fly run I alone and print its row as JSON (writes nothing).
+    #[arg(long)]
+    pub only: Option<u64>,
+    /// Worker threads (default: one per core; RAYON_NUM_THREADS).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder (a shard's, or the whole campaign's).
+    #[arg(long, default_value = "out-disperse")]
+    pub out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
 /// The options of `eom disperse`.
 pub struct Options {
     /// Runs in the campaign.

@@ -4,6 +4,18 @@ use super::{Fail, emit, load, read};
 use eom::state::parse_state;
 use std::path::Path;
 
+use std::path::PathBuf;
+
+/// The command line of `eom eval`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Model file (*.eom).
+    pub model: PathBuf,
+    /// State file (JSON: t, parameters, parameter_rates, coordinates, velocities, inputs).
+    #[arg(long)]
+    pub state: PathBuf,
+}
+
 /// Runs `eom eval`.
 pub fn run(model: &Path, state: &Path) -> Result<(), Fail> {
     let it = load(model)?;

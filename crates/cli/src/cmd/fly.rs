@@ -3,6 +3,26 @@
 use super::{Fail, emit};
 use std::path::Path;
 
+use std::path::PathBuf;
+
+/// The command line of `eom fly`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML); default: the paper's launcher, built in
+    /// (scenarios/paper-launcher.toml).
+    pub scenario: Option<PathBuf>,
+    /// Output folder.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Only read and check the scenario (every bad key and value: exit
+    /// 2) and list the flights it has; fly nothing, write nothing.
+    #[arg(long)]
+    pub check: bool,
+}
+
 /// `eom fly`: checks the scenario (exit 2 naming every bad key), flies its
 /// cases with a progress bar, prints the summary table (exit 1 on a
 /// numerical failure, with its time and state).

@@ -5,6 +5,29 @@ use eom::fmu::{Integrator, Version, find_library, write};
 use eom::state::{Point, parse_state};
 use std::path::{Path, PathBuf};
 
+/// The command line of `eom fmu`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Model file (*.eom).
+    pub model: PathBuf,
+    /// State file (JSON, as for `eval`): start values of parameters, inputs and states.
+    #[arg(long)]
+    pub state: Option<PathBuf>,
+    /// FMI version.
+    #[arg(long, value_enum, default_value = "3")]
+    pub fmi: FmiVersion,
+    /// Default tolerance of the co-simulation integrator (relative and
+    /// absolute; the parameter eom.tolerance in the FMU).
+    #[arg(long, default_value_t = 1e-9)]
+    pub tolerance: f64,
+    /// The co-simulation integrator.
+    #[arg(long, value_enum, default_value = "dopri5")]
+    pub integrator: IntegratorName,
+    /// Output file (*.fmu).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
 /// FMI version argument.
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum FmiVersion {

@@ -5,6 +5,32 @@ use eom::runtime::{CsvRecorder, Method, Options, integrate};
 use eom::state::parse_state;
 use std::path::{Path, PathBuf};
 
+/// The command line of `eom simulate`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Model file (*.eom).
+    pub model: PathBuf,
+    /// Initial state file (JSON, as for `eval`); parameters and inputs stay constant,
+    /// time-varying parameters follow the Taylor polynomial of their given rates.
+    #[arg(long)]
+    pub state: PathBuf,
+    /// Final time, s.
+    #[arg(long)]
+    pub until: f64,
+    /// Output CSV (columns t, coordinates, velocities, T, U, D); standard output if absent.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Integration method.
+    #[arg(long, value_enum, default_value = "dopri5")]
+    pub method: MethodName,
+    /// Output interval, s (and the step of rk4).
+    #[arg(long, default_value_t = 0.01)]
+    pub dt: f64,
+    /// Tolerance of the adaptive methods (relative and absolute).
+    #[arg(long, default_value_t = 1e-9)]
+    pub tol: f64,
+}
+
 /// Integration method of `eom simulate`.
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum MethodName {

@@ -3,6 +3,24 @@
 use super::{Fail, emit};
 use std::path::Path;
 
+use std::path::PathBuf;
+
+/// The command line of `eom stability`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML); default: the paper's launcher, built in.
+    pub scenario: Option<PathBuf>,
+    /// Analysis times A:STEP:B, s (default 1:1:duration, the whole burn).
+    #[arg(long)]
+    pub times: Option<String>,
+    /// Output folder.
+    #[arg(long, default_value = "out-stability")]
+    pub out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
 /// Parses `A:STEP:B` (seconds).
 fn parse_times(spec: &str) -> Result<(f64, f64, f64), Fail> {
     let parts: Vec<&str> = spec.split(':').collect();

@@ -4,9 +4,32 @@
 use super::{Fail, scenario};
 use eom::interp::Interpreter;
 use eom::state::{Point, to_json};
-use eom::symbolic::expr::SymKind;
+use eom::symbolic::algebra::expr::SymKind;
 use std::collections::HashMap;
 use std::path::Path;
+
+use std::path::PathBuf;
+
+/// The command line of `eom state`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML); the paper's launcher if absent.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// The case flown.
+    #[arg(long, default_value = "nominal")]
+    pub case: String,
+    /// Time, s from lift-off.
+    #[arg(long, default_value_t = 0.0)]
+    pub at: f64,
+    /// Model whose keys to write (a launcher model with the flight's names or a
+    /// subset of them, e.g. fewer tanks or modes); models/launcher.eom if absent.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Output file (JSON).
+    #[arg(long)]
+    pub out: PathBuf,
+}
 
 /// Runs `eom state`.
 pub fn run(scenario_path: Option<&Path>, case: &str, at: f64, model: Option<&Path>, out: &Path) -> Result<(), Fail> {

@@ -3,6 +3,32 @@
 
 use super::{Fail, emit};
 
+/// The command line of `eom tank`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Tank diameter, m.
+    #[arg(long)]
+    pub diameter: f64,
+    /// Liquid depth above the flat bottom, m.
+    #[arg(long)]
+    pub fill_height: f64,
+    /// Liquid density, kg/m³.
+    #[arg(long)]
+    pub density: f64,
+    /// Number of slosh modes.
+    #[arg(long)]
+    pub modes: usize,
+    /// Axial acceleration for the frequencies, m/s² (default standard gravity).
+    #[arg(long, default_value_t = 9.80665)]
+    pub acceleration: f64,
+    /// Damping ratio of every mode.
+    #[arg(long, default_value_t = 0.0)]
+    pub damping: f64,
+    /// Print JSON: {"liquid_mass", "modes": [{"mass", "length", "hinge", "bob", "frequency_hz", "damping_ratio"}], "fixed": {...}}.
+    #[arg(long)]
+    pub json: bool,
+}
+
 /// Runs `eom tank`.
 pub fn run(
     diameter: f64,

@@ -11,7 +11,7 @@
 
 use crate::fly::summary::settling_after;
 use eom_flight::history::flight_path_angle;
-use eom_flight::sim::{DELTA_P, Diagnostics};
+use eom_flight::sim::{DELTA_P, Diagnostics, E0};
 use eom_flight::slosh::SloshLoads;
 use eom_runtime::attitude::euler_321;
 
@@ -140,7 +140,7 @@ impl Gather {
         for (p, v) in self.peaks.iter_mut().zip(values) {
             *p = p.max(v);
         }
-        let (_, theta, _) = euler_321([x[3], x[4], x[5], x[6]]);
+        let (_, theta, _) = euler_321([x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]]);
         let v = d.velocity_ned;
         self.last = [d.altitude, v.norm(), flight_path_angle(&v, theta).to_degrees()];
         self.t.push(t);

@@ -31,7 +31,7 @@
 use eom_flight::closed_loop::{LoopOutput, LoopState, closed_loop};
 use eom_flight::launcher::{Launcher, LauncherInputs};
 use eom_flight::scenario::MODEL_BENDING;
-use eom_flight::sim::{DELTA_P, ETA_Y, Flight, INTEGRAL, NQ, NV, NX, U};
+use eom_flight::sim::{DELTA_P, E0, ETA_Y, Flight, INTEGRAL, NQ, NV, NX, U};
 use eom_runtime::{EvalError, Model};
 use nalgebra::{DMatrix, Quaternion, SVector, Vector3};
 use num_dual::Dual64;
@@ -55,7 +55,7 @@ pub struct Linearization {
 /// The flight state components the loop depends on (the seeds of the
 /// dual-number passes).
 fn loop_columns() -> Vec<usize> {
-    let mut c: Vec<usize> = (3..7).collect();
+    let mut c: Vec<usize> = (E0..E0 + 4).collect();
     c.extend(U..U + 6);
     c.extend(ETA_Y..ETA_Y + 2 * MODEL_BENDING);
     c.extend([DELTA_P, DELTA_P + 1, INTEGRAL, INTEGRAL + 1]);
@@ -121,7 +121,7 @@ pub fn linearize(flight: &Flight, t: f64, x: &[f64]) -> Result<Linearization, Ev
     let acc = flight.solve(&dy.mass, &dy.forces)?;
     let jt = Launcher::jacobian_terms(t, &qv, &wv, &p, &r, &u0, &acc);
     // ∂q̂/∂q
-    let q = nalgebra::Vector4::new(x[3], x[4], x[5], x[6]);
+    let q = nalgebra::Vector4::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]);
     let qn = q.norm();
     let qh = q / qn;
     let dnorm = (nalgebra::Matrix4::identity() - qh * qh.transpose()) / qn;

@@ -27,7 +27,7 @@
 
 use super::linearize::Linearization;
 use eom_flight::scenario::{MODEL_BENDING, MODEL_MODES, MODEL_TANKS};
-use eom_flight::sim::{DELTA_P, ETA_Y, ETA_Z, Flight, INTEGRAL, NQ, NX, PSI_Y, PSI_Z, U};
+use eom_flight::sim::{DELTA_P, E0, ETA_Y, ETA_Z, Flight, INTEGRAL, NQ, NX, PSI_Y, PSI_Z, U, velocity_of};
 use nalgebra::{DMatrix, DVector, Matrix4, RowDVector, Vector4};
 
 /// The attitude plane.
@@ -101,7 +101,7 @@ fn left(a: &Vector4<f64>) -> Matrix4<f64> {
 fn slots(flight: &Flight, plane: Plane) -> (Vec<String>, Vec<Slot>, Vec<Group>) {
     let locked = flight.locked();
     // velocity 6 + n is the rate of coordinate 7 + n
-    let free = |c: usize| !locked[c - 1];
+    let free = |c: usize| !locked[velocity_of(c)];
     let (axis, vel, rate, psi, eta, s) = match plane {
         Plane::Pitch => (1, U + 2, U + 4, PSI_Z, ETA_Z, ("theta", "w", "q", "psi_z", "eta_z")),
         Plane::Yaw => (2, U + 1, U + 5, PSI_Y, ETA_Y, ("yaw", "v", "r", "psi_y", "eta_y")),
@@ -118,7 +118,7 @@ fn slots(flight: &Flight, plane: Plane) -> (Vec<String>, Vec<Slot>, Vec<Group>) 
         names.push(name.clone());
         names.push(format!("der({name})"));
         slot.push(Slot::State(c));
-        slot.push(Slot::State(NQ + c - 1));
+        slot.push(Slot::State(NQ + velocity_of(c)));
         groups.push(Group { name: label, states: vec![i, i + 1] });
     };
     for j in 0..MODEL_TANKS {
@@ -148,7 +148,7 @@ fn slots(flight: &Flight, plane: Plane) -> (Vec<String>, Vec<Slot>, Vec<Group>) 
 /// The row and column maps of the plane's states: `z → δx` (`NX × n`) and
 /// `δẋ → ż` (`n × NX`).
 fn maps(x: &[f64], slot: &[Slot]) -> (DMatrix<f64>, DMatrix<f64>) {
-    let q0 = Vector4::new(x[3], x[4], x[5], x[6]).normalize();
+    let q0 = Vector4::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]).normalize();
     let (lq, lc) = (left(&q0), left(&Vector4::new(q0[0], -q0[1], -q0[2], -q0[3])));
     let n = slot.len();
     let mut e = DMatrix::zeros(NX, n);

@@ -102,7 +102,7 @@ pub struct Limits {
     /// Deepest expression (a symbol or a number has depth 1, `sin(x)` 2).
     pub depth: u32,
     /// Most terms the elaboration of a model expands: declared elements,
-    /// summands of `sum`, forces (see [`crate::model::elaborate`]; the
+    /// summands of `sum`, forces (see [`crate::elaborate::elaborate`]; the
     /// pool itself does not use it).
     pub terms: u64,
 }

@@ -2,16 +2,16 @@
 //! pieces both derivations share.
 //!
 //! Models with ordinary coordinates only go to Lagrange's equations
-//! ([`crate::lagrange`]); models with quasi-velocities to the
-//! Boltzmann–Hamel equations ([`crate::hamel`]). Both produce
+//! ([`crate::mechanics::lagrange`]); models with quasi-velocities to the
+//! Boltzmann–Hamel equations ([`crate::mechanics::hamel`]). Both produce
 //! [`Equations`]: `der(q) = B(q,t) w` and `M(q,t) der(w) = f`.
 
-use crate::diff::{DiffMemo, derivative};
+use crate::algebra::diff::{DiffMemo, derivative};
+use crate::algebra::expr::{ExprId, Pool, SymId, SymKind};
+use crate::algebra::simplify::{Sizes, sizes};
+use crate::elaborate::Model;
 use crate::error::{Errors, Loc};
-use crate::expr::{ExprId, Pool, SymId, SymKind};
-use crate::model::Model;
-use crate::simplify::{Sizes, sizes};
-use crate::tape::Tape;
+use crate::lower::tape::Tape;
 
 /// Derived equations of motion: `der(q) = rates(q, w, t)`, `M der(w) = f`.
 #[derive(Clone, Debug)]
@@ -86,7 +86,7 @@ impl Equations {
 
     /// The straight-line program of all outputs.
     pub fn tape(&self) -> Tape {
-        crate::tape::compile(&self.model.pool, &self.outputs())
+        crate::lower::tape::compile(&self.model.pool, &self.outputs())
     }
 
     /// Node counts.
@@ -99,22 +99,12 @@ impl Equations {
         Counts {
             energies: sizes(p, &[self.model.kinetic, self.model.potential, self.model.dissipation]),
             equations: sizes(p, &eq),
-            cse_ops: crate::tape::compile(p, &all).op_count(),
+            cse_ops: crate::lower::tape::compile(p, &all).op_count(),
         }
     }
 }
 
 pub use eom_tape::layout::{Values, split_outputs};
-
-/// Derives the equations of motion of an elaborated model: Boltzmann–Hamel
-/// when it declares quasi-velocities, else Lagrange.
-pub fn derive(model: Model) -> Result<Equations, Errors> {
-    if model.kinematics_loc.iter().any(Option::is_some) || !model.quasi.is_empty() {
-        crate::hamel::derive(model)
-    } else {
-        crate::lagrange::derive(model)
-    }
-}
 
 /// The errors of a derivation, or only the pool's fault if it stopped
 /// growing (the other errors then come from its placeholders): at the
@@ -143,11 +133,11 @@ pub(crate) fn momenta_and_mass(
     let vel: Vec<SymId> = model.velocities.iter().map(|v| v.sym).collect();
     let nv = vel.len();
     let momenta: Vec<ExprId> =
-        vel.iter().map(|&v| crate::diff::partial(pool, t, v, &mut DiffMemo::default())).collect();
+        vel.iter().map(|&v| crate::algebra::diff::partial(pool, t, v, &mut DiffMemo::default())).collect();
     let mut mass = Vec::with_capacity(nv * nv);
     for &p in &momenta {
         for (j, &v) in vel.iter().enumerate() {
-            mass.push(crate::diff::partial(pool, p, v, &mut memos[j]));
+            mass.push(crate::algebra::diff::partial(pool, p, v, &mut memos[j]));
         }
     }
     let quasi = !model.quasi.is_empty();
@@ -245,9 +235,4 @@ pub(crate) fn momentum_rate(
         memo,
     );
     r.map_err(|()| failure.unwrap_or((Loc::None, "cannot differentiate a momentum".into())))
-}
-
-/// Parses, elaborates and derives a model file's text.
-pub fn derive_text(src: &str) -> Result<Equations, Errors> {
-    derive(crate::model::from_text(src)?)
 }

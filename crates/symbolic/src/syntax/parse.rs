@@ -1,6 +1,6 @@
 //! The parser of the model language (see `docs/model-language.md`).
 //!
-//! Recursive descent over [`crate::lex`] tokens. A syntax error is recorded
+//! Recursive descent over [`crate::syntax::lex`] tokens. A syntax error is recorded
 //! and the parser skips to the end of the item (`;` or the block's closing
 //! brace) to go on, so one run reports the syntax errors of every item.
 //!
@@ -14,10 +14,10 @@
 //! the stack; a chain `a + b - c ...` of any length is one level (a flat
 //! [`Expr::Chain`]); and error recovery always advances.
 
-use crate::ast::*;
 use crate::error::{Errors, Loc};
-use crate::lex::{Tok, Token, lex_text, lex_tokens};
 use crate::num::Num;
+use crate::syntax::ast::*;
+use crate::syntax::lex::{Tok, Token, lex_text, lex_tokens};
 use proc_macro2::TokenStream;
 
 /// Parses a model file's text.

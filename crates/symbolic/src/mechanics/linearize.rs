@@ -15,9 +15,9 @@
 //! interpreter) evaluates `M`, `f`, solves for `a`, evaluates `g` and solves
 //! `M X = G` with the same factorization.
 
-use crate::diff::{DiffMemo, partial};
-use crate::equations::Equations;
-use crate::expr::{ExprId, Pool, SymId, SymKind};
+use crate::algebra::diff::{DiffMemo, partial};
+use crate::algebra::expr::{ExprId, Pool, SymId, SymKind};
+use crate::mechanics::equations::Equations;
 use crate::num::Num;
 
 /// Symbolic partial derivatives for `A = ∂F/∂x` and `B = ∂F/∂u`.
@@ -96,7 +96,7 @@ pub fn jacobians(eq: &mut Equations) -> Jacobians {
     let pool = &mut eq.model.pool;
     let mut memos: Vec<DiffMemo> = (0..n + nu).map(|_| DiffMemo::default()).collect();
     let vars: Vec<SymId> = state.iter().chain(&inputs).copied().collect();
-    let mut d = |pool: &mut crate::expr::Pool, e: ExprId, k: usize| partial(pool, e, vars[k], &mut memos[k]);
+    let mut d = |pool: &mut crate::algebra::expr::Pool, e: ExprId, k: usize| partial(pool, e, vars[k], &mut memos[k]);
     let mut rates_x = Vec::new();
     let mut rates_u = Vec::new();
     for &r in &eq.rates {
@@ -151,10 +151,10 @@ mod tests {
     #[test]
     fn the_blocks_tile_the_outputs_in_order() {
         // the cart-pole: q = (x, θ), w = their rates, one input (the force)
-        let src = include_str!("../../../models/examples/cart_pole.eom");
-        let ast = crate::parse::parse_text(src).unwrap_or_else(|e| panic!("{e:?}"));
-        let model = crate::model::elaborate(&ast).unwrap_or_else(|e| panic!("{e:?}"));
-        let mut eq = crate::equations::derive(model).unwrap_or_else(|e| panic!("{e:?}"));
+        let src = include_str!("../../../../models/examples/cart_pole.eom");
+        let ast = crate::syntax::parse::parse_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+        let model = crate::elaborate::elaborate(&ast).unwrap_or_else(|e| panic!("{e:?}"));
+        let mut eq = crate::mechanics::derive(model).unwrap_or_else(|e| panic!("{e:?}"));
         let jac = jacobians(&mut eq);
         let (nq, nv, n, nu) = (2, 2, 4, 1);
         assert_eq!((jac.n, jac.nu), (n, nu));

@@ -9,7 +9,7 @@
 //! before differentiating, so every derivative stays a collected polynomial
 //! in the velocities.
 
-use crate::expr::{ExprId, Node, Pool};
+use crate::algebra::expr::{ExprId, Node, Pool};
 use crate::num::Num;
 use rustc_hash::FxHashMap;
 
@@ -129,8 +129,8 @@ fn square_rule(pool: &mut Pool, b: ExprId, memo: &ExpandMemo) -> Option<ExprId> 
     if let Some(&r) = memo.square.get(&b) {
         return Some(r);
     }
-    if let Node::Fn(crate::expr::Func::Sin, a) = *pool.node(b) {
-        let c = pool.func(crate::expr::Func::Cos, a);
+    if let Node::Fn(crate::algebra::expr::Func::Sin, a) = *pool.node(b) {
+        let c = pool.func(crate::algebra::expr::Func::Cos, a);
         let c2 = pool.powi(c, 2);
         let one = pool.one();
         return Some(pool.sub(one, c2));
@@ -143,7 +143,7 @@ fn needs_rewrite(pool: &Pool, t: ExprId, memo: &ExpandMemo) -> bool {
     let Node::Mul(_, fs) = pool.node(t) else { return false };
     fs.iter().any(|&(b, k)| {
         k.as_int().is_some_and(|n| n >= 2)
-            && (memo.square.contains_key(&b) || matches!(pool.node(b), Node::Fn(crate::expr::Func::Sin, _)))
+            && (memo.square.contains_key(&b) || matches!(pool.node(b), Node::Fn(crate::algebra::expr::Func::Sin, _)))
     })
 }
 
@@ -302,7 +302,7 @@ fn horner(pool: &mut Pool, c0: Num, terms: Vec<(Num, Vec<(ExprId, Num)>)>) -> Ex
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expr::{Func, SymKind};
+    use crate::algebra::expr::{Func, SymKind};
 
     #[test]
     fn expansion_reveals_pythagoras() {

@@ -23,7 +23,7 @@
 //! for interpreted models (a singular mass matrix, a non-finite entry of
 //! `M` or `f`), or returns its result where rounding differed.
 
-use crate::codegen::{LONG_SUM, Temps};
+use super::temps::{LONG_SUM, Temps};
 use eom_sparse::Pattern;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};

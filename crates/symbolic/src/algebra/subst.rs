@@ -1,6 +1,6 @@
 //! Substitution of symbols by expressions.
 
-use crate::expr::{ExprId, Node, Pool, SymId};
+use crate::algebra::expr::{ExprId, Node, Pool, SymId};
 use crate::num::Num;
 use rustc_hash::FxHashMap;
 

@@ -23,9 +23,9 @@
 //! families, 3 418 saved; its bobs `{j, k}`, six lanes in two vectors,
 //! would save 3 288, its tanks `{j}`, two lanes in half a vector, 2 592.
 
-use crate::expr::SymKind;
-use crate::model::{Family, Model, Table};
-use crate::tape::{Op, Tape};
+use crate::algebra::expr::SymKind;
+use crate::elaborate::{Family, Model, Table};
+use crate::lower::tape::{Op, Tape};
 use rustc_hash::FxHashMap;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -265,13 +265,13 @@ fn order(tape: &Tape, lanes: usize, mut fams: Vec<Vec<usize>>) -> Option<Laned> 
             .iter()
             .enumerate()
             .filter_map(|(f, m)| match ops[m[0]] {
-                Op::Fn(crate::expr::Func::Sin, a) => Some((a, f)),
+                Op::Fn(crate::algebra::expr::Func::Sin, a) => Some((a, f)),
                 _ => None,
             })
             .collect();
         let mut partner: Vec<Option<usize>> = vec![None; fams.len()];
         for (f, m) in fams.iter().enumerate() {
-            if let Op::Fn(crate::expr::Func::Cos, a) = ops[m[0]]
+            if let Op::Fn(crate::algebra::expr::Func::Cos, a) = ops[m[0]]
                 && let Some(&g) = first_arg.get(&a)
                 && (0..lanes).all(|b| ops[fams[g][b]].operands() == ops[m[b]].operands())
             {
@@ -286,7 +286,8 @@ fn order(tape: &Tape, lanes: usize, mut fams: Vec<Vec<usize>>) -> Option<Laned> 
                 Some(g) if g < f => continue,
                 Some(g) => {
                     // sine first
-                    let (s, c) = if matches!(ops[m[0]], Op::Fn(crate::expr::Func::Sin, _)) { (f, g) } else { (g, f) };
+                    let (s, c) =
+                        if matches!(ops[m[0]], Op::Fn(crate::algebra::expr::Func::Sin, _)) { (f, g) } else { (g, f) };
                     vec![fams[s].clone(), fams[c].clone()]
                 }
                 None => vec![m.clone()],
@@ -360,12 +361,12 @@ fn order(tape: &Tape, lanes: usize, mut fams: Vec<Vec<usize>>) -> Option<Laned> 
 mod tests {
     use super::*;
 
-    fn laned(src: &str) -> (crate::equations::Equations, Tape, Option<Laned>) {
-        let eq = crate::equations::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+    fn laned(src: &str) -> (crate::mechanics::equations::Equations, Tape, Option<Laned>) {
+        let eq = crate::mechanics::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
         let mut roots = eq.mass.clone();
         roots.extend(&eq.forces);
         roots.extend(&eq.rates);
-        let tape = crate::tape::compile(&eq.model.pool, &roots);
+        let tape = crate::lower::tape::compile(&eq.model.pool, &roots);
         let l = arrange(&eq.model, &tape);
         (eq, tape, l)
     }

@@ -5,7 +5,7 @@
 //! for velocities and rates (`der(x)`), Greek letters for Greek names and
 //! subscripts for indices (`psi[1]` → `\psi_{1}`).
 
-use crate::expr::{ExprId, Node, Pool};
+use crate::algebra::expr::{ExprId, Node, Pool};
 use crate::num::Num;
 use std::fmt::Write;
 
@@ -290,7 +290,7 @@ pub fn latex_name(name: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expr::{Func, SymKind};
+    use crate::algebra::expr::{Func, SymKind};
 
     #[test]
     fn text_round_shapes() {

@@ -10,7 +10,7 @@
 //! ```
 //!
 //! The expression pool keeps sums and products flat (a sum of sums is one
-//! sum), so the common-subexpression elimination of [`crate::tape::build`]
+//! sum), so the common-subexpression elimination of [`crate::lower::tape::build`]
 //! shares only whole ones. Chains write the same partial sums again and
 //! again: the n-link pendulum's bob `i` moves with the cart and the links
 //! `0..=i`, so its velocity, and every force and mass entry built from it,
@@ -173,7 +173,7 @@ pub fn share(tape: Tape) -> Tape {
 }
 
 /// The operations the outputs need, each after its operands (depth first
-/// from the outputs in order, as [`crate::tape::build`] orders them), the
+/// from the outputs in order, as [`crate::lower::tape::build`] orders them), the
 /// slots renumbered.
 fn reorder(tape: Tape) -> Tape {
     const NONE: usize = usize::MAX;

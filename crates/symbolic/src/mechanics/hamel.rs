@@ -30,14 +30,14 @@
 //! For ordinary coordinates only, `B = A = I`, `g_r = 0`, and these are
 //! Lagrange's equations.
 
-use crate::diff::{DiffMemo, derivative, partial};
-use crate::equations::{Equations, der_mask, momenta_and_mass, momentum_rate};
+use crate::algebra::diff::{DiffMemo, derivative, partial};
+use crate::algebra::expr::{ExprId, Pool, SymId, SymKind};
+use crate::algebra::simplify::{ExpandMemo, expand};
+use crate::elaborate::Model;
 use crate::error::{Errors, Loc};
-use crate::expr::{ExprId, Pool, SymId, SymKind};
-use crate::model::Model;
+use crate::lower::tape::eval_expr;
+use crate::mechanics::equations::{Equations, der_mask, momenta_and_mass, momentum_rate};
 use crate::num::Num;
-use crate::simplify::{ExpandMemo, expand};
-use crate::tape::eval_expr;
 use rustc_hash::FxHashMap;
 
 /// Largest square block of the kinematics inverted by cofactors; larger
@@ -89,12 +89,12 @@ pub fn derive(mut model: Model) -> Result<Equations, Errors> {
         }
     }
     if !errors.is_empty() {
-        return Err(crate::equations::with_fault(pool, &model, errors));
+        return Err(crate::mechanics::equations::with_fault(pool, &model, errors));
     }
 
     // Left inverse A, block by block, with singularity measures and norm groups.
     let kin = Kinematics::invert(pool, &model, &b, nq, nv, &mut errors);
-    let Some(kin) = kin else { return Err(crate::equations::with_fault(pool, &model, errors)) };
+    let Some(kin) = kin else { return Err(crate::mechanics::equations::with_fault(pool, &model, errors)) };
 
     // Momenta and mass matrix.
     let (momenta, mass) = momenta_and_mass(pool, &model, t, &mut vel_memos, &mut errors);
@@ -147,7 +147,7 @@ pub fn derive(mut model: Model) -> Result<Equations, Errors> {
         // Reduced modulo the unit-norm constraints, which the integrators keep.
         forces.push(expand(pool, f, &mut constrained));
     }
-    let errors = crate::equations::with_fault(pool, &model, errors);
+    let errors = crate::mechanics::equations::with_fault(pool, &model, errors);
     model.pool = pool_owned;
     errors.finish(Equations {
         model,

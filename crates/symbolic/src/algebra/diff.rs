@@ -8,7 +8,7 @@
 //! [`total_derivative`]). Sub-expressions whose symbol mask shows they
 //! cannot depend on any symbol with a non-zero leaf are skipped.
 
-use crate::expr::{ExprId, Func, Node, Pool, SymId};
+use crate::algebra::expr::{ExprId, Func, Node, Pool, SymId};
 use crate::num::Num;
 use rustc_hash::FxHashMap;
 
@@ -155,7 +155,7 @@ fn func_derivative(pool: &mut Pool, f: Func, a: ExprId, fa: ExprId) -> ExprId {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expr::SymKind;
+    use crate::algebra::expr::SymKind;
 
     #[test]
     fn product_and_chain_rules() {

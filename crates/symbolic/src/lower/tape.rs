@@ -5,7 +5,7 @@
 //! and `eom simulate`) and the code generator (one `let` per operation), so
 //! the compiled and interpreted equations are the same arithmetic.
 
-use crate::expr::{ExprId, Node, Pool};
+use crate::algebra::expr::{ExprId, Node, Pool};
 use rustc_hash::FxHashMap;
 
 pub use eom_tape::Program;
@@ -51,14 +51,14 @@ pub fn build(pool: &Pool, roots: &[ExprId]) -> Tape {
 }
 
 /// The tape that generated code and the interpreter run: the roots with
-/// common factors pulled out of their sums ([`crate::simplify::factor`], on
+/// common factors pulled out of their sums ([`crate::algebra::simplify::factor`], on
 /// a copy of the pool), common-subexpression eliminated, then each sum
-/// written over the partial sums it contains ([`crate::subsum::share`]).
+/// written over the partial sums it contains ([`crate::lower::subsum::share`]).
 pub fn compile(pool: &Pool, roots: &[ExprId]) -> Tape {
     let mut p = pool.clone();
-    let mut memo = crate::simplify::FactorMemo::default();
-    let factored: Vec<ExprId> = roots.iter().map(|&r| crate::simplify::factor(&mut p, r, &mut memo)).collect();
-    crate::subsum::share(build(&p, &factored))
+    let mut memo = crate::algebra::simplify::FactorMemo::default();
+    let factored: Vec<ExprId> = roots.iter().map(|&r| crate::algebra::simplify::factor(&mut p, r, &mut memo)).collect();
+    crate::lower::subsum::share(build(&p, &factored))
 }
 
 /// Evaluates one expression directly (for tests and one-off values).
@@ -69,7 +69,7 @@ pub fn eval_expr(pool: &Pool, e: ExprId, syms: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expr::{Func, SymKind};
+    use crate::algebra::expr::{Func, SymKind};
     use crate::num::Num;
 
     #[test]

@@ -16,13 +16,13 @@
 //! cancellations (`sin² + cos² = 1`, like terms) happen before the
 //! derivatives multiply the expression count.
 
-use crate::diff::{DiffMemo, partial};
-use crate::equations::{Equations, der_mask, momenta_and_mass, momentum_rate};
+use crate::algebra::diff::{DiffMemo, partial};
+use crate::algebra::expr::SymId;
+use crate::algebra::simplify::{ExpandMemo, expand};
+use crate::elaborate::Model;
 use crate::error::Errors;
-use crate::expr::SymId;
-use crate::model::Model;
+use crate::mechanics::equations::{Equations, der_mask, momenta_and_mass, momentum_rate};
 use crate::num::Num;
-use crate::simplify::{ExpandMemo, expand};
 
 /// Derives Lagrange's equations of an elaborated model with ordinary
 /// coordinates. Errors: a coordinate whose velocity is absent from the
@@ -71,7 +71,7 @@ pub fn derive(mut model: Model) -> Result<Equations, Errors> {
     let rates = model.kinematics.clone();
     let (zero, one) = (pool.zero(), pool.one());
     let inverse_kinematics = (0..nv * nv).map(|k| if k / nv == k % nv { one } else { zero }).collect();
-    let errors = crate::equations::with_fault(pool, &model, errors);
+    let errors = crate::mechanics::equations::with_fault(pool, &model, errors);
     model.pool = pool_owned;
     errors.finish(Equations {
         model,
