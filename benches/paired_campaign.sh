@@ -4,7 +4,7 @@
 # one thread each, each pinned to its own core (taskset), the cores swapped
 # every round, so that both see the same hour. On the project's 2-core
 # virtual machine the speed of one build moved by 17-60 % between hours and
-# by up to 30 % between its two cores at once (docs/speed.md, "Stabilized
+# by up to 30 % between its two cores at once (docs/notes/speed-history.md, "Stabilized
 # step control"), so single rounds mean little: the ratio summed over many
 # rounds is the figure, and instruction counts (callgrind) are the surer one.
 #

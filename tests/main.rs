@@ -1,7 +1,7 @@
 //! The root package's integration tests, one test binary: each file of
 //! `tests/` is a module here (run one with `cargo test --test integration
 //! cli::`), so that the helpers of `common/`, the link and the generic code
-//! they share are built once instead of once per file (docs/speed.md "Test
+//! they share are built once instead of once per file (docs/notes/speed-history.md "Test
 //! suite"). The two files that expand large models are binaries of their
 //! own (`compiled_vs_interpreted`, `launcher_compiled`), so that they
 //! build in parallel with this one.

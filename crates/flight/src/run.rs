@@ -13,7 +13,7 @@ use crate::slosh::SloshLoads;
 use eom_runtime::{Method, Options, Stats, System, integrate, integrate_with_steps};
 
 /// β of the flights' stabilized step control ([`Method::Dopri5`]). Measured
-/// on the built-in scenario against β = 0 (docs/speed.md, "Stabilized step
+/// on the built-in scenario against β = 0 (docs/notes/speed-history.md, "Stabilized step
 /// control"): the campaign's runs 0–63 take 4.9 % fewer evaluations (0.04,
 /// DOPRI5's default: 3.3 %; 0.10: 15 % more, the control then too
 /// cautious), the dynamic elastic flights 13–14 % fewer, and the peaks of

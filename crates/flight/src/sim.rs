@@ -161,7 +161,7 @@ pub struct Diagnostics {
 /// (from the aft end, m; `x0` is measured from the centre of mass). The
 /// schedule interpolates them as it does `x0`, so a flight evaluates no
 /// shape: they were 24 exponentials and sines a right-hand side, 8 % of an
-/// elastic flight's instructions (docs/speed.md "Elastic flights").
+/// elastic flight's instructions (docs/notes/speed-history.md "Elastic flights").
 fn hinge_shapes(modes: &[Mode], hinges: &[usize], node: &[Rated]) -> Vec<Rated> {
     let cm = node[q::CM];
     let mut out = Vec::with_capacity(hinges.len() * modes.len());

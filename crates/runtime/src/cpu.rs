@@ -13,7 +13,7 @@
 //! multiplication and an addition unless asked (`f64::mul_add`), so the
 //! same operations are performed in the same order, rounded the same way,
 //! with or without AVX (checked: `eom fly`'s files and a 1000-run campaign's
-//! table byte for byte the same from both builds, docs/speed.md).
+//! table byte for byte the same from both builds, docs/notes/speed-history.md).
 //!
 //! `std::arch::is_x86_feature_detected!` cannot tell: it answers `true` for
 //! every feature the build enables, without asking the processor. So the

@@ -12,7 +12,7 @@
 //! otherwise): plain arrays of doubles, which the optimizer
 //! splits into scalars in a function of thousands of temporaries, came out
 //! of it scalar again, and an array kept in memory spent the vector
-//! instructions' gain on its loads and stores (docs/speed.md, "Lanes").
+//! instructions' gain on its loads and stores (docs/notes/speed-history.md, "Lanes").
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 use wide::f64x4;

@@ -8,9 +8,9 @@
 //! factor with its slot, each classified again at every evaluation); here
 //! a factor is 24 bytes and its power decided, which made the launcher's
 //! Jacobian tape (11 437 operations, 30 645 operands) twice as fast to
-//! evaluate: 180 → 90 µs (docs/speed.md "Build times"); products of two
+//! evaluate: 180 → 90 µs (docs/notes/speed-history.md "Build times"); products of two
 //! factors and sums of two unit terms as instructions of their own, 36 %
-//! less again (docs/speed.md "Shared partial sums").
+//! less again (docs/notes/speed-history.md "Shared partial sums").
 
 use crate::func::Func;
 use crate::num::Num;

@@ -12,7 +12,7 @@
 //! multiply-adds. The tests compare them with the platform's functions:
 //! within one ulp on the kernel's interval and for small angles, the
 //! platform's own values beyond it. Measured (`cargo bench --bench rhs`,
-//! docs/speed.md): the 4-link cart's evaluation 78 → 54 ns, the 8-link
+//! docs/notes/speed-history.md): the 4-link cart's evaluation 78 → 54 ns, the 8-link
 //! cart's 194 → 145 ns. No crate offers such a scalar `f64` kernel on
 //! stable Rust (`libm` is fdlibm with its argument reduction; SLEEF's Rust
 //! port needs nightly SIMD), hence this file.
@@ -116,7 +116,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// the angles that are coordinates, a few at a time (`K` calls of
 /// [`sin_cos`] before, each with the spills of a call; out of line, the
 /// arrays went through memory and the 8-link cart's accelerations took
-/// 210 to 260 ns from one build to another, docs/speed.md).
+/// 210 to 260 ns from one build to another, docs/notes/speed-history.md).
 #[inline(always)]
 pub fn sin_cos_array<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
     let (mut s, mut c) = ([0.0; K], [0.0; K]);

@@ -7,7 +7,7 @@
 //! A crate of its own so that the generated functions compile once: the
 //! flight (`eom-flight`, which re-exports this crate as its `launcher`
 //! module), its unit tests, the FMUs and the command all link this
-//! compilation instead of expanding the model again (docs/speed.md "Test
+//! compilation instead of expanding the model again (docs/notes/speed-history.md "Test
 //! suite"). Editing `models/launcher.eom` recompiles this crate and, through
 //! it, what uses the model.
 #![allow(missing_docs)]

@@ -203,8 +203,21 @@ fn table(st: &Statistics) -> String {
     let mut s = format!("{} runs, {} ok, {} failed (case {}, seed {})\n", st.runs, st.ok, st.failed, st.case, st.seed);
     s += &format!("{:<28} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "metric", "mean", "P50", "P99", "P99.73", "max");
     let f = |v: Option<f64>| v.map(|x| format!("{x:>12.5}")).unwrap_or_else(|| format!("{:>12}", "–"));
+    let mut unresolved: Vec<(&str, f64)> = Vec::new();
     for m in &st.metrics {
-        let pct = |k: &str| m.percentiles.iter().find(|(n, _)| n == k).and_then(|(_, v)| *v);
+        // a percentile the runs cannot bound (no 95 % interval inside the
+        // values) is not printed
+        let pct = |k: &str| {
+            let bounded = m.confidence_95.iter().any(|(n, ci)| n == k && ci.is_some());
+            m.percentiles.iter().find(|(n, _)| n == k).and_then(|(_, v)| *v).filter(|_| bounded)
+        };
+        for (k, label, p) in [("p50", "P50", 50.0), ("p99", "P99", 99.0), ("p99_73", "P99.73", 99.73)] {
+            if m.count > 0 && pct(k).is_none() {
+                if !unresolved.iter().any(|(l, _)| *l == label) {
+                    unresolved.push((label, p));
+                }
+            }
+        }
         s += &format!(
             "{:<28} {} {} {} {} {}\n",
             m.name,
@@ -213,6 +226,19 @@ fn table(st: &Statistics) -> String {
             f(pct("p99")),
             f(pct("p99_73")),
             f(m.max)
+        );
+    }
+    if !unresolved.is_empty() {
+        // the count from which the largest value bounds the percentile from
+        // above with 97.5 %: pⁿ ≤ 2.5 %
+        let need = |p: f64| (0.025f64.ln() / (p / 100.0).ln()).ceil();
+        let names: Vec<String> =
+            unresolved.into_iter().map(|(label, p)| format!("{label} (it needs {} runs)", need(p))).collect();
+        s += &format!(
+            "–: {} of {} runs cannot be bounded by a distribution-free 95 % confidence interval inside the values; \
+             statistics.json has each percentile with its interval\n",
+            names.join(", "),
+            st.ok
         );
     }
     for fl in st.failures.iter().take(5) {

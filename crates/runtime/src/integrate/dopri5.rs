@@ -39,7 +39,7 @@
 //! reads another row of the table, all zeros, so its dense output is this
 //! cubic one. With the order-4 extension the campaign's metrics moved by
 //! at most 0.37 % and were no closer to a converged reference
-//! (docs/speed.md, "What sets a dispersion run's steps").
+//! (docs/notes/speed-history.md, "What sets a dispersion run's steps").
 
 use crate::error::EvalError;
 use crate::system::System;

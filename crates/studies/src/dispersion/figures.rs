@@ -9,7 +9,7 @@
 //!   end).
 
 use super::Campaign;
-use super::statistics::percentile;
+use super::statistics::{confidence_interval, percentile};
 use super::table::{Row, Status};
 use crate::plots::{Panel, Series, figure};
 use eom_flight::error::FlyError;
@@ -113,8 +113,10 @@ fn distribution(dir: &Path, name: &str, label: &str, v: &[f64], failed: usize) -
         cx.extend([*x, *x]);
         cy.extend([i as f64 / n, (i + 1) as f64 / n]);
     }
+    // the percentiles the runs can bound (a 95 % interval inside the values)
     let marks: Vec<(String, f64)> = [("P50", 50.0), ("P99", 99.0), ("P99.73", 99.73)]
         .iter()
+        .filter(|(_, p)| confidence_interval(v, *p).is_some())
         .map(|(k, p)| (k.to_string(), percentile(v, *p)))
         .collect();
     let mark_x: Vec<[f64; 2]> = marks.iter().map(|(_, x)| [*x, *x]).collect();

@@ -9,6 +9,16 @@
 //! (from 0), `x_⌊h⌋ + (h − ⌊h⌋)(x_⌊h⌋+1 − x_⌊h⌋)` (Hyndman & Fan 1996,
 //! definition 7: the default of numpy, pandas and R, so readers of the
 //! table get the same numbers).
+//!
+//! Each percentile comes with its distribution-free 95 % confidence
+//! interval from order statistics ([`confidence_interval`]): the number of
+//! the n runs at or below the true p-quantile is binomial, B(n, p), so
+//! `[x_(r), x_(s)]` covers it with probability `P(r ≤ B ≤ s − 1)`, with r
+//! and s the equal-tailed ranks (Hahn & Meeker, *Statistical Intervals*,
+//! 1991, §5.2). A campaign too small for the interval to exist inside its
+//! values (for P99.73, fewer than 1 365 runs: `0.9973ⁿ > 2.5 %`) cannot
+//! resolve that percentile; the interval is then `None`, and the command's
+//! table prints no value for it.
 
 use super::Campaign;
 use super::table::{Row, Status};
@@ -36,6 +46,10 @@ pub struct Column {
     pub max: Option<f64>,
     /// P1, P50, P90, P99, P99.73 ([`PERCENTILES`]).
     pub percentiles: Vec<(String, Option<f64>)>,
+    /// Each percentile's distribution-free 95 % confidence interval
+    /// `[low, high]` ([`confidence_interval`]); `None` where the values are
+    /// too few to bound it.
+    pub confidence_95: Vec<(String, Option<[f64; 2]>)>,
 }
 
 /// A failed run.
@@ -81,6 +95,70 @@ pub fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
 }
 
+/// The 1-based ranks `(r, s)` of the order statistics that bound the
+/// `p`-quantile (`0 < p < 1`) of `n` values with confidence at least
+/// `1 − alpha`, equal-tailed: `r` the largest rank with `P(B ≤ r − 1) ≤
+/// alpha/2` and `s` the smallest with `P(B ≥ s) ≤ alpha/2`, `B ~ B(n, p)`.
+/// `None` when no such rank lies within `1..=n` on either side.
+///
+/// The binomial probabilities are summed term by term in logarithms,
+/// `ln P(B = k+1) = ln P(B = k) + ln((n − k)/(k + 1)) + ln(p/(1 − p))` from
+/// `ln P(B = 0) = n ln(1 − p)`, so that no term underflows before it
+/// matters (written here: a statistics crate would bring its own linear
+/// algebra for this one sum).
+pub fn order_statistic_ranks(n: usize, p: f64, alpha: f64) -> Option<(usize, usize)> {
+    if n == 0 || !(p > 0.0 && p < 1.0) {
+        return None;
+    }
+    let (lo_tail, hi_tail) = (alpha / 2.0, 1.0 - alpha / 2.0);
+    let ratio = (p / (1.0 - p)).ln();
+    let mut log_pmf = n as f64 * (1.0 - p).ln();
+    let mut cdf = 0.0; // P(B ≤ k − 1) before term k is added
+    let (mut r, mut s) = (None, None);
+    for k in 0..=n {
+        // here cdf = P(B ≤ k − 1): rank k + 1 has P(B ≤ (k + 1) − 1) after adding
+        let next = cdf + log_pmf.exp();
+        // rank k + 1 as the lower bound: P(B ≤ k) ≤ alpha / 2
+        if next <= lo_tail {
+            r = Some(k + 1);
+        }
+        // rank k + 1 as the upper bound: P(B ≤ k) ≥ 1 − alpha / 2
+        if s.is_none() && next >= hi_tail {
+            s = Some(k + 1);
+            break;
+        }
+        cdf = next;
+        log_pmf += ((n - k) as f64 / (k + 1) as f64).ln() + ratio;
+    }
+    match (r, s) {
+        (Some(r), Some(s)) if s <= n => Some((r, s)),
+        _ => None,
+    }
+}
+
+/// The distribution-free 95 % confidence interval of percentile `p` (%) of
+/// `sorted` (ascending): `[x_(r), x_(s)]` with the ranks of
+/// [`order_statistic_ranks`]; `None` where the values are too few.
+pub fn confidence_interval(sorted: &[f64], p: f64) -> Option<[f64; 2]> {
+    // The ranks depend on the count and the percentile only, and a
+    // campaign's columns share their count: each pair is summed once (the
+    // sum takes n steps, 0.3 s for 10⁷ runs).
+    type Memo = std::collections::HashMap<(usize, u64), Option<(usize, usize)>>;
+    static RANKS: std::sync::OnceLock<std::sync::Mutex<Memo>> = std::sync::OnceLock::new();
+    let key = (sorted.len(), p.to_bits());
+    let memo = RANKS.get_or_init(Default::default);
+    let cached = memo.lock().ok().and_then(|m| m.get(&key).copied());
+    let ranks = cached.unwrap_or_else(|| {
+        let r = order_statistic_ranks(sorted.len(), p / 100.0, 0.05);
+        if let Ok(mut m) = memo.lock() {
+            m.insert(key, r);
+        }
+        r
+    });
+    let (r, s) = ranks?;
+    Some([sorted[r - 1], sorted[s - 1]])
+}
+
 /// The statistics of `values` (`None`: undefined) named `name`.
 pub fn column(name: &str, values: impl Iterator<Item = Option<f64>>) -> Column {
     let mut undefined = 0;
@@ -105,6 +183,7 @@ pub fn column(name: &str, values: impl Iterator<Item = Option<f64>>) -> Column {
         min: v.first().copied(),
         max: v.last().copied(),
         percentiles: PERCENTILES.iter().map(|(k, p)| (k.to_string(), (n > 0).then(|| percentile(&v, *p)))).collect(),
+        confidence_95: PERCENTILES.iter().map(|(k, p)| (k.to_string(), confidence_interval(&v, *p))).collect(),
     }
 }
 
@@ -134,6 +213,50 @@ pub fn of(c: &Campaign, rows: &[Row]) -> Statistics {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The ranks against the binomial sums written out for small n: for
+    /// the median of 10 values, P(B ≤ 1) = 11/1024 ≤ 2.5 % < P(B ≤ 2) =
+    /// 56/1024, so r = 2; P(B ≤ 7) = 968/1024 < 97.5 % ≤ P(B ≤ 8) =
+    /// 1013/1024, so s = 9: [x_(2), x_(9)], coverage 1 − 2·11/1024 = 97.9 %.
+    #[test]
+    fn order_statistic_ranks_of_a_median_by_hand() {
+        assert_eq!(order_statistic_ranks(10, 0.5, 0.05), Some((2, 9)));
+        // 5 values: P(B ≤ 0) = 1/32 > 2.5 %: no lower rank exists
+        assert_eq!(order_statistic_ranks(5, 0.5, 0.05), None);
+        // 6 values: P(B ≤ 0) = 1/64 ≤ 2.5 %, P(B ≤ 4) = 57/64 < 97.5 % ≤ P(B ≤ 5) = 63/64
+        assert_eq!(order_statistic_ranks(6, 0.5, 0.05), Some((1, 6)));
+    }
+
+    /// The largest order statistic bounds the p-quantile from above with
+    /// 97.5 % only when pⁿ ≤ 2.5 %: n ≥ ln 0.025 / ln p, 1 365 runs for
+    /// P99.73 and 367 for P99.
+    #[test]
+    fn high_percentiles_need_enough_runs() {
+        for (p, need) in [(0.9973f64, 1365usize), (0.99, 368)] {
+            let bound = (0.025f64.ln() / p.ln()).ceil() as usize;
+            assert!(bound <= need && need <= bound + 1, "{p}: {bound}");
+            assert_eq!(order_statistic_ranks(need - 2, p, 0.05), None, "{p}");
+            assert!(order_statistic_ranks(need + 50, p, 0.05).is_some(), "{p}");
+        }
+    }
+
+    /// Coverage by simulation: over 4 000 samples of 400 uniform values the
+    /// interval of P90 holds the true 0.9 at least 95 % of the time (the
+    /// order-statistic interval is conservative).
+    #[test]
+    fn the_interval_covers_the_quantile() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut covered = 0;
+        for _ in 0..4000 {
+            let mut v: Vec<f64> = (0..400).map(|_| rng.random::<f64>()).collect();
+            v.sort_by(f64::total_cmp);
+            let [lo, hi] = confidence_interval(&v, 90.0).unwrap_or([f64::NAN; 2]);
+            covered += usize::from(lo <= 0.9 && 0.9 <= hi);
+        }
+        let share = covered as f64 / 4000.0;
+        assert!((0.945..0.99).contains(&share), "{share}");
+    }
 
     #[test]
     fn percentiles_interpolate_as_numpy_does() {

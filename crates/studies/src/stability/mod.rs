@@ -333,6 +333,24 @@ pub struct ConfigSummary {
     pub min_gain_stabilized_margin_db: Option<Extreme>,
     /// Smallest margin of a phase-stabilized peak, deg.
     pub min_phase_stabilized_margin_deg: Option<Extreme>,
+    /// Peaks whose stabilization changes between two analysis times (a
+    /// slosh peak rising through 0 dB passes from gain to phase
+    /// stabilization: its gain-stabilized margin goes to 0 dB there
+    /// without the loop losing stability).
+    pub stabilization_changes: Vec<StabilizationChange>,
+}
+
+/// A peak that changes its stabilization between two analysis times.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StabilizationChange {
+    /// The mode whose peak it is.
+    pub label: String,
+    /// The first analysis time with the new stabilization, s.
+    pub time_s: f64,
+    /// The analysis time before it, s.
+    pub previous_time_s: f64,
+    /// The stabilization it passes to: `gain` or `phase`.
+    pub to: String,
 }
 
 /// The whole summary.
@@ -358,6 +376,9 @@ impl StabilitySummary {
         };
         for c in configs {
             let mut s = ConfigSummary { config: c.name.clone(), ..Default::default() };
+            // each peak's stabilization at the last time it was seen
+            let mut last: std::collections::HashMap<String, (response::Stabilization, f64)> =
+                std::collections::HashMap::new();
             for p in &c.points {
                 let t = p.time;
                 for pl in &p.planes {
@@ -401,6 +422,17 @@ impl StabilitySummary {
                     s.max_slosh_to_control_ratio = neg.map(|e| Extreme { value: -e.value, ..e });
                 }
                 for pk in &mg.peaks {
+                    if let Some((was, t0)) = last.get(&pk.label)
+                        && *was != pk.stabilization
+                    {
+                        s.stabilization_changes.push(StabilizationChange {
+                            label: pk.label.clone(),
+                            time_s: t,
+                            previous_time_s: *t0,
+                            to: stabilization_name(pk.stabilization).into(),
+                        });
+                    }
+                    last.insert(pk.label.clone(), (pk.stabilization, t));
                     match pk.stabilization {
                         response::Stabilization::Gain => {
                             lower(&mut s.min_gain_stabilized_margin_db, pk.margin, t, &pk.label)
@@ -538,10 +570,7 @@ fn peaks_csv(report: &Report) -> String {
     for c in &report.configs {
         for p in &c.points {
             for k in &p.planes[0].margins.peaks {
-                let st = match k.stabilization {
-                    response::Stabilization::Gain => "gain",
-                    response::Stabilization::Phase => "phase",
-                };
+                let st = stabilization_name(k.stabilization);
                 s += &format!(
                     "{},{},{},{},{},{},{st},{}\n",
                     p.time, c.name, k.label, k.frequency_hz, k.gain_db, k.phase_deg, k.margin
@@ -550,6 +579,32 @@ fn peaks_csv(report: &Report) -> String {
         }
     }
     s
+}
+
+/// `gain` or `phase`.
+fn stabilization_name(s: response::Stabilization) -> &'static str {
+    match s {
+        response::Stabilization::Gain => "gain",
+        response::Stabilization::Phase => "phase",
+    }
+}
+
+/// The smallest gain-stabilized margin, and whether that peak changes
+/// between gain and phase stabilization next to that time (its margin
+/// near 0 dB is then the peak rising through 0 dB, not a loss of margin).
+fn gain_margin_text(c: &ConfigSummary) -> String {
+    let Some(e) = &c.min_gain_stabilized_margin_db else { return "–".into() };
+    let change = c
+        .stabilization_changes
+        .iter()
+        .find(|ch| ch.label == e.label && (ch.previous_time_s == e.time_s || ch.time_s == e.time_s));
+    match change {
+        Some(ch) => format!(
+            "{:.1} dB at {:.0} s ({}, {}-stabilized from {:.0} s)",
+            e.value, e.time_s, e.label, ch.to, ch.time_s
+        ),
+        None => format!("{:.1} dB at {:.0} s ({})", e.value, e.time_s, e.label),
+    }
 }
 
 /// The summary as a text table.
@@ -571,19 +626,22 @@ pub fn table(s: &StabilitySummary) -> String {
         ("min low-frequency GM", Box::new(|c| ext(&c.min_low_gain_margin_db, "dB", 1.0, 1))),
         ("min high-frequency GM", Box::new(|c| ext(&c.min_high_gain_margin_db, "dB", 1.0, 1))),
         ("min f_slosh / f_c", Box::new(|c| ext(&c.min_slosh_to_control_ratio, "", 1.0, 2))),
-        ("min gain-stabilized peak margin", Box::new(|c| ext(&c.min_gain_stabilized_margin_db, "dB", 1.0, 1))),
+        ("min gain-stabilized peak margin", Box::new(gain_margin_text)),
         ("min phase-stabilized peak margin", Box::new(|c| ext(&c.min_phase_stabilized_margin_deg, "deg", 1.0, 1))),
     ];
+    let cells: Vec<Vec<String>> = rows.iter().map(|(_, f)| s.configs.iter().map(f).collect()).collect();
+    // each column as wide as its longest cell, and at least 52
+    let width = cells.iter().flatten().map(|c| c.chars().count() + 2).max().unwrap_or(0).max(52);
     let mut out = String::from("frozen-time stability (pitch plane)\n");
     out += &format!("{:<34}", "");
     for c in &s.configs {
-        out += &format!("{:<52}", c.config);
+        out += &format!("{:<width$}", c.config);
     }
     out.push('\n');
-    for (name, f) in rows.iter() {
+    for ((name, _), row) in rows.iter().zip(&cells) {
         out += &format!("{name:<34}");
-        for c in &s.configs {
-            out += &format!("{:<52}", f(c));
+        for cell in row {
+            out += &format!("{cell:<width$}");
         }
         out.push('\n');
     }

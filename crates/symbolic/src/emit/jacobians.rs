@@ -90,7 +90,7 @@ pub(crate) fn linearize_fn(eq: &Equations) -> TokenStream {
 /// rustc's time grows with the code it compiles, and the Jacobians are most
 /// of a big model's code: the launcher 2×3×2's are 11 270 operations
 /// against 4 478 for its `dynamics`, and were 25 s of the 34 s its crate
-/// took to compile in release (`-Z time-passes`, docs/speed.md "Build
+/// took to compile in release (`-Z time-passes`, docs/notes/speed-history.md "Build
 /// times"). They are called once per point of a frozen-time analysis, not
 /// once per step, where an interpreted tape costs little; small models keep
 /// compiled Jacobians.

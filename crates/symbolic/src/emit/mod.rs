@@ -146,7 +146,7 @@ pub(crate) fn data_struct(name: &Ident, doc: &str, fields: &[(String, TokenStrea
 /// worth removing (the 16-link cart: 1 283 operations, `eom derive`); a
 /// large one (the 2×3×2 launcher: 4 478) would only be compiled again in
 /// every crate that calls it, as the launcher's was in three builds of
-/// the test suite (docs/speed.md "Test suite").
+/// the test suite (docs/notes/speed-history.md "Test suite").
 pub const INLINE_OPS: usize = 2000;
 
 /// Generates the Rust items for derived equations.
@@ -343,7 +343,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
 /// forces, which the processor computes while the pivots' divisions are
 /// in flight), then the solves; M is never stored. The same arithmetic as
 /// `dynamics` then `solve_mass`, so the same values bit for bit. Measured
-/// (`cargo bench --bench rhs`, docs/speed.md "One body for the evaluation
+/// (`cargo bench --bench rhs`, docs/notes/speed-history.md "One body for the evaluation
 /// and the solve"): the n-link cart's evaluation and solve 109 → 94 ns
 /// (4 links), 264 → 235 ns (8), 1 461 → 1 205 ns (16). Larger models keep
 /// the trait's `dynamics` then `solve_mass`: a second copy of their

@@ -159,7 +159,7 @@ pub fn steps(
 /// is finite: the statements that define `check` and the condition. Each
 /// entry is tested on its own (a sum of them, as before, was a chain of
 /// additions after the last one, and the 4-link cart's accelerations took
-/// 94 ns instead of 86: docs/speed.md "One body for the evaluation and
+/// 94 ns instead of 86: docs/notes/speed-history.md "One body for the evaluation and
 /// the solve").
 pub fn accepted(out: &[TokenStream]) -> (TokenStream, TokenStream) {
     (quote! { let mut check = true; #(check &= f64::is_finite(#out);)* }, quote!(ok && check))

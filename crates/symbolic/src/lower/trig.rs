@@ -6,7 +6,7 @@ use crate::lower::tape::{Op, Tape};
 
 /// The most angles of one `sin_cos_array` call. Measured with batches of
 /// 2, 4, 8 and 16 (a scratch timing loop of the n-link carts'
-/// `accelerations`, the binaries alternated, docs/speed.md "Sines and
+/// `accelerations`, the binaries alternated, docs/notes/speed-history.md "Sines and
 /// cosines four angles at a time"): 4 was as fast as the best on each
 /// cart, where 16 made the 16-link cart slower than one call an angle.
 /// Tapes over [`INLINE_OPS`] operations keep one `sin_cos` call an angle:
@@ -45,7 +45,7 @@ pub(crate) fn leading_pairs(tape: &Tape) -> Vec<(usize, usize)> {
 ///
 /// Measured against the platform's `sin` and `cos`, which LLVM merged into
 /// one `sincos` call at the first use (`cargo bench --bench rhs` and
-/// `--bench fly`, docs/speed.md "Sine and cosine"): the n-link cart's
+/// `--bench fly`, docs/notes/speed-history.md "Sine and cosine"): the n-link cart's
 /// evaluation and solve 132 → 112 ns (4 links), 321 → 277 ns (8),
 /// 1 597 → 1 533 ns (16); the launcher model's 2.77 → 2.71 µs. The kernels
 /// inlined instead cost the launcher 2.6 % in spills, and its calls left in
