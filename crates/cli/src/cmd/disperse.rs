@@ -212,10 +212,8 @@ fn table(st: &Statistics) -> String {
             m.percentiles.iter().find(|(n, _)| n == k).and_then(|(_, v)| *v).filter(|_| bounded)
         };
         for (k, label, p) in [("p50", "P50", 50.0), ("p99", "P99", 99.0), ("p99_73", "P99.73", 99.73)] {
-            if m.count > 0 && pct(k).is_none() {
-                if !unresolved.iter().any(|(l, _)| *l == label) {
-                    unresolved.push((label, p));
-                }
+            if m.count > 0 && pct(k).is_none() && !unresolved.iter().any(|(l, _)| *l == label) {
+                unresolved.push((label, p));
             }
         }
         s += &format!(
