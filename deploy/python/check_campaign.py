@@ -9,16 +9,37 @@ against statistics.json with numpy, independently of eom's own code:
   to the end equal numpy's (numpy.percentile, method "linear": the
   definition statistics.json documents), to 1e-9 relative (statistics.json
   rounds to 12 significant digits);
+* each percentile's 95 % confidence interval is the pair of order
+  statistics of the binomial ranks, computed here with exact fractions
+  (`fractions`, `math.comb`), or null where no such ranks exist;
 * the failed runs are the table's rows with status "failed".
 
 Exits 1 naming the first difference.
 """
 
 import json
+import math
 import sys
+from fractions import Fraction
 
 import numpy as np
 import pyarrow.parquet as pq
+
+
+def ranks(n, p):
+    """1-based ranks (r, s) with P(B <= r-1) <= 2.5 % (largest r) and
+    P(B <= s-1) >= 97.5 % (smallest s), B ~ Binomial(n, p), exactly; None
+    where either leaves 1..n."""
+    p = Fraction(p).limit_denominator(10**6)
+    cdf, r, s = Fraction(0), None, None
+    for k in range(n + 1):
+        cdf += math.comb(n, k) * p**k * (1 - p) ** (n - k)
+        if cdf <= Fraction(1, 40):
+            r = k + 1
+        if cdf >= Fraction(39, 40):
+            s = k + 1
+            break
+    return (r, s) if r is not None and s is not None and s <= n else None
 
 
 def main(out):
@@ -53,6 +74,15 @@ def main(out):
             g = got[key]
             if (w is None) != (g is None) or (w is not None and abs(g - w) > 1e-9 * max(abs(w), 1e-300)):
                 sys.exit(f"{name}.{key}: statistics.json {g}, numpy {w}")
+            checked += 1
+        ordered = np.sort(values)
+        intervals = dict(column["confidence_95"])
+        for key, p in [("p1", 0.01), ("p50", 0.5), ("p90", 0.9), ("p99", 0.99), ("p99_73", 0.9973)]:
+            rs = ranks(len(values), p)
+            want = None if rs is None else [ordered[rs[0] - 1], ordered[rs[1] - 1]]
+            g = intervals[key]
+            if (want is None) != (g is None) or (want is not None and any(abs(a - b) > 1e-9 * max(abs(b), 1e-300) for a, b in zip(g, want))):
+                sys.exit(f"{name}.{key}: confidence interval {g} in statistics.json, {want} from the binomial ranks")
             checked += 1
     print(f"{out}: {len(runs)} runs read with pyarrow; {checked} statistics agree with numpy")
 
