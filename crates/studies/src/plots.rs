@@ -167,6 +167,8 @@ fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(|e| e.to_string())?;
+        let dashed = coinciding(panel, y1 - y0);
+        let mut drawn = vec![false; panel.series.len()];
         for (i, s) in panel.series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
             let pts: Vec<(f64, f64)> =
@@ -175,6 +177,7 @@ fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
                     .filter(|(x, y)| **x >= x0 && **x <= x1 && y.is_finite())
                     .map(|(x, y)| (*x, *y))
                     .collect();
+            drawn[i] = !pts.is_empty();
             if let Some(shade) = &s.shade {
                 let shades: Vec<f64> =
                     s.x.iter()
@@ -188,21 +191,33 @@ fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
                     .map_err(|e| e.to_string())?;
                 continue;
             }
-            chart
-                .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
-                .map_err(|e| e.to_string())?;
+            if dashed[i] {
+                chart
+                    .draw_series(DashedLineSeries::new(pts.iter().copied(), 9, 6, color.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+            } else {
+                chart
+                    .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+            }
             if panel.markers {
                 chart.draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled()))).map_err(|e| e.to_string())?;
             }
         }
-        // the legend, beside the plot
+        // the legend, beside the plot: a key for each series drawn
         let top = 60;
-        for (i, s) in panel.series.iter().enumerate() {
+        for (row, (i, s)) in panel.series.iter().enumerate().filter(|(i, _)| drawn[*i]).enumerate() {
             let color = COLORS[i % COLORS.len()];
-            let y = top + 24 * i as i32;
+            let y = top + 24 * row as i32;
             if s.shade.is_some() {
                 // a scatter's key is its marker, not a line
                 legend.draw(&Circle::new((17, y), 4, color.filled())).map_err(|e| e.to_string())?;
+            } else if dashed[i] {
+                for (a, b) in [(4, 12), (17, 25)] {
+                    legend
+                        .draw(&PathElement::new(vec![(a, y), (b, y)], color.stroke_width(3)))
+                        .map_err(|e| e.to_string())?;
+                }
             } else {
                 legend
                     .draw(&PathElement::new(vec![(4, y), (30, y)], color.stroke_width(3)))
@@ -214,6 +229,25 @@ fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
         }
     }
     area.present().map_err(|e| e.to_string())
+}
+
+/// Which line series of a panel to draw dashed: those that lie within
+/// 0.5 % of the panel's vertical span `span` of an earlier line series on
+/// the same abscissae at every point, so that a curve hidden under another
+/// still shows (both tanks' first slosh modes, the calm and wind
+/// altitudes, a frozen reaction under its hinge load).
+fn coinciding(panel: &Panel, span: f64) -> Vec<bool> {
+    let s = &panel.series;
+    let close = |a: &Series, b: &Series| {
+        a.shade.is_none()
+            && b.shade.is_none()
+            && a.x.len() == b.x.len()
+            && a.y.len() == b.y.len()
+            && !a.y.is_empty()
+            && a.x.iter().zip(b.x).all(|(p, q)| p == q)
+            && a.y.iter().zip(&b.y).all(|(p, q)| !(p.is_finite() && q.is_finite()) || (p - q).abs() <= 5e-3 * span)
+    };
+    (0..s.len()).map(|i| (0..i).any(|j| close(&s[j], &s[i]))).collect()
 }
 
 /// `c` mixed toward light grey by `h` in [0, 1].
@@ -424,16 +458,26 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
     let traj: Vec<&CaseRun> = ["nominal", "wind"].iter().filter_map(|n| find(n)).collect();
     if let Some(first) = traj.first() {
         let t = t_of(first);
+        // (column, scale to the axis's unit, axis title, panel title)
         let four = [
-            ("altitude_m", "altitude h (m)", "altitude"),
-            ("alpha_deg", "angle of attack α (deg)", "angle of attack"),
-            ("qbar_pa", "dynamic pressure q̄ (Pa)", "dynamic pressure"),
-            ("gamma_deg", "flight-path angle γ (deg)", "flight-path angle"),
+            ("altitude_m", 1e-3, "altitude h (km)", "altitude"),
+            ("alpha_deg", 1.0, "angle of attack α (deg)", "angle of attack"),
+            ("qbar_pa", 1e-3, "dynamic pressure q̄ (kPa)", "dynamic pressure"),
+            ("gamma_deg", 1.0, "flight-path angle γ (deg)", "flight-path angle"),
         ];
         let panels: Vec<Panel> = four
             .iter()
-            .map(|(c, y, title)| {
-                panel(title.to_string(), y, None, traj.iter().map(|r| series(&r.name, &t, r, c)).collect())
+            .map(|(c, scale, y, title)| {
+                let curves = traj
+                    .iter()
+                    .map(|r| Series {
+                        label: r.name.clone(),
+                        x: &t,
+                        y: r.column(c).iter().map(|v| v * scale).collect(),
+                        shade: None,
+                    })
+                    .collect();
+                panel(title.to_string(), y, None, curves)
             })
             .collect();
         figure(dir, "trajectory", &panels)?;
@@ -459,7 +503,8 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
             vec![Series { label: "5 % band, after the excitation".into(), x: &z, y: settle, shade: None }],
         );
         for p in [&mut a, &mut b] {
-            p.x_label = "log₁₀ of the slosh damping ratio ζ";
+            p.x_label = "slosh damping ratio ζ (logarithmic scale)";
+            p.log_x = true;
             p.markers = true;
         }
         figure(dir, "sweep_damping", &[a, b])?;

@@ -6,7 +6,11 @@
 //!   P99.73 marked;
 //! * `scatter.png`: the peak sloshing moment against the two draws most
 //!   correlated with it (largest |Pearson r|, over the runs flown to the
-//!   end).
+//!   end); a `choice` of numbers is drawn at the option's value, not its
+//!   index.
+//!
+//! A percentile is marked only where the runs can bound it
+//! ([`confidence_interval`]).
 
 use super::Campaign;
 use super::statistics::{confidence_interval, percentile};
@@ -41,8 +45,34 @@ pub fn correlation(x: &[f64], y: &[f64]) -> f64 {
     if sxx > 0.0 && syy > 0.0 { sxy / (sxx * syy).sqrt() } else { 0.0 }
 }
 
-/// Writes every figure of the campaign into `dir`.
-pub fn all(dir: &Path, c: &Campaign, rows: &[Row]) -> Result<(), FlyError> {
+/// The numeric options of each drawn value of a campaign's scenario (its
+/// `scenario.toml`, `[[dispersions.values]]` in the campaign's order):
+/// `Some(options)` for a `choice` of numbers, whose draw is an option's
+/// index; `None` for any other draw.
+pub fn numeric_choices(scenario_toml: &str, drawn: usize) -> Vec<Option<Vec<f64>>> {
+    let table: Option<toml::Table> = scenario_toml.parse().ok();
+    let values = table
+        .as_ref()
+        .and_then(|t| t.get("dispersions"))
+        .and_then(|d| d.get("values"))
+        .and_then(|v| v.as_array())
+        .cloned()
+        .unwrap_or_default();
+    (0..drawn)
+        .map(|i| {
+            let v = values.get(i)?;
+            if v.get("distribution").and_then(|d| d.as_str()) != Some("choice") {
+                return None;
+            }
+            let opts = v.get("options")?.as_array()?;
+            opts.iter().map(|o| o.as_float().or_else(|| o.as_integer().map(|k| k as f64))).collect()
+        })
+        .collect()
+}
+
+/// Writes every figure of the campaign into `dir`; `choices` from
+/// [`numeric_choices`] (empty: every draw by its drawn value).
+pub fn all(dir: &Path, c: &Campaign, rows: &[Row], choices: &[Option<Vec<f64>>]) -> Result<(), FlyError> {
     let ok: Vec<&Row> = rows.iter().filter(|r| r.status == Status::Ok).collect();
     for (name, label) in MAIN {
         let Some(i) = c.metrics.iter().position(|m| m == name) else { continue };
@@ -56,23 +86,39 @@ pub fn all(dir: &Path, c: &Campaign, rows: &[Row]) -> Result<(), FlyError> {
     let Some(m) = c.metrics.iter().position(|m| m == "peak_sloshing_moment_nm") else { return Ok(()) };
     let pairs: Vec<(&Row, f64)> = ok.iter().filter_map(|r| r.metrics[m].map(|y| (*r, y))).collect();
     let y: Vec<f64> = pairs.iter().map(|(_, y)| *y).collect();
+    // a choice of numbers at the option's value
+    let value = |d: usize, x: f64| match choices.get(d) {
+        Some(Some(opts)) => opts.get(x as usize).copied().unwrap_or(f64::NAN),
+        _ => x,
+    };
     let mut ranked: Vec<(usize, f64)> = (0..c.drawn.len())
         .map(|d| {
-            let x: Vec<f64> = pairs.iter().map(|(r, _)| r.drawn[d]).collect();
+            let x: Vec<f64> = pairs.iter().map(|(r, _)| value(d, r.drawn[d])).collect();
             (d, correlation(&x, &y))
         })
         .collect();
     ranked.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()).then(a.0.cmp(&b.0)));
-    let xs: Vec<(usize, f64, Vec<f64>)> =
-        ranked.iter().take(2).map(|(d, r)| (*d, *r, pairs.iter().map(|(row, _)| row.drawn[*d]).collect())).collect();
+    let xs: Vec<(usize, f64, Vec<f64>)> = ranked
+        .iter()
+        .take(2)
+        .map(|(d, r)| (*d, *r, pairs.iter().map(|(row, _)| value(*d, row.drawn[*d])).collect()))
+        .collect();
+    let x_labels: Vec<String> = xs
+        .iter()
+        .map(|(d, _, _)| match choices.get(*d) {
+            Some(Some(_)) => format!("{} (the option drawn)", c.drawn[*d]),
+            _ => c.drawn[*d].clone(),
+        })
+        .collect();
     if xs.is_empty() || y.is_empty() {
         return Ok(());
     }
     let panels: Vec<Panel> = xs
         .iter()
-        .map(|(d, r, x)| Panel {
+        .zip(&x_labels)
+        .map(|((d, r, x), x_label)| Panel {
             title: format!("peak sloshing moment against {} (r = {r:.2})", c.drawn[*d]),
-            x_label: &c.drawn[*d],
+            x_label,
             y_label: "|M_s,y| peak (N m)",
             x_range: None,
             series: vec![Series {

@@ -132,6 +132,10 @@ pub struct Prepared {
     sha256: String,
 }
 
+/// The canonical scenario of a campaign folder, the text its identity is
+/// the SHA-256 of.
+const SCENARIO_FILE: &str = "scenario.toml";
+
 /// Hex SHA-256 of `text`.
 fn sha256(text: &str) -> String {
     use sha2::Digest;
@@ -435,7 +439,7 @@ fn prepare_dir(out: &Path, campaign: &Campaign, canonical: &str) -> Result<(), F
         }
     }
     std::fs::create_dir_all(out).map_err(io(out))?;
-    write_atomic(&out.join("scenario.toml"), canonical.as_bytes())?;
+    write_atomic(&out.join(SCENARIO_FILE), canonical.as_bytes())?;
     write_atomic(&out.join(crate::output::MARKER), b"results of an eom command\n")?;
     write_atomic(
         &out.join("campaign.json"),
@@ -475,7 +479,8 @@ fn finish(out: &Path, campaign: &Campaign, dirs: &[PathBuf]) -> Result<statistic
     write_atomic(&out.join("statistics.json"), crate::output::json(&stats).as_bytes())?;
     let fdir = out.join("figures");
     std::fs::create_dir_all(&fdir).map_err(io(&fdir))?;
-    figures::all(&fdir, campaign, &rows)?;
+    let scenario = dirs.first().and_then(|d| std::fs::read_to_string(d.join(SCENARIO_FILE)).ok()).unwrap_or_default();
+    figures::all(&fdir, campaign, &rows, &figures::numeric_choices(&scenario, campaign.drawn.len()))?;
     Ok(stats)
 }
 
@@ -537,13 +542,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Report, FlyError> {
         }
         seen.push(c.shard);
     }
-    let canonical = std::fs::read_to_string(first.join("scenario.toml")).map_err(io(&first.join("scenario.toml")))?;
+    let canonical = std::fs::read_to_string(first.join(SCENARIO_FILE)).map_err(io(&first.join(SCENARIO_FILE)))?;
     if sha256(&canonical) != campaign.scenario_sha256 {
         return Err(bad_out(first, "scenario.toml does not match the campaign's SHA-256 (edited?)".into()));
     }
     let whole = Campaign { shard: Shard::WHOLE, ..campaign };
     let staging = crate::output::Staging::new(out)?;
-    write_atomic(&staging.path().join("scenario.toml"), canonical.as_bytes())?;
+    write_atomic(&staging.path().join(SCENARIO_FILE), canonical.as_bytes())?;
     write_atomic(
         &staging.path().join("campaign.json"),
         (serde_json::to_string_pretty(&whole).unwrap_or_default() + "\n").as_bytes(),
