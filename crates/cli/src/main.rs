@@ -123,9 +123,7 @@ const MAX_LINE: usize = 1000;
 
 fn run(cmd: Command) -> Result<(), Fail> {
     match cmd {
-        Command::Derive(cmd::derive::Args { model, latex, linearize, small, order, truncated_only }) => {
-            cmd::derive::run(&model, latex, linearize, small, order, truncated_only)
-        }
+        Command::Derive(a) => cmd::derive::run(a),
         Command::Eval(cmd::eval::Args { model, state }) => cmd::eval::run(&model, &state),
         Command::Simulate(cmd::simulate::Args { model, state, until, out, method, dt, tol }) => {
             cmd::simulate::run(&model, &state, until, out, method, dt, tol)

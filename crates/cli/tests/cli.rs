@@ -372,3 +372,24 @@ fn fly_check_reports_every_key_error_and_flies_nothing() {
     assert!(err.contains("`flight.warp`: unknown field `warp`"), "{err}");
     assert!(err.contains("`site.altitude_of_moon`: unknown field `altitude_of_moon`"), "{err}");
 }
+
+/// `eom derive --summary` lists each part's entries without the
+/// expressions: the cart-pole's mass matrix, by hand, is
+/// `[[mc + mp, mp l cos θ], [mp l cos θ, mp l²]]`, three entries in its
+/// upper triangle, with two forces, two rates and three energies; the
+/// listing piped (not a terminal) is the whole derivation, as before.
+#[test]
+fn derive_summarizes_on_request() {
+    let model = model_path("models/examples/cart_pole.eom");
+    let (code, out, err) = eom(&["derive", &model, "--summary"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("mass matrix M (non-zero entries of the upper triangle): 3 entries"), "{out}");
+    assert!(out.contains("forces f: 2 entries") && out.contains("kinematics der(q) = B w: 2 entries"), "{out}");
+    assert!(out.contains("energies T, U, D: 3 entries") && out.contains("--full"), "{out}");
+    assert!(!out.contains("M[der(x), der(x)] ="), "no expressions in a summary: {out}");
+    let (code, full, _) = eom(&["derive", &model]);
+    assert_eq!(code, 0);
+    assert!(full.contains("M[der(x), der(x)] = mc + mp"), "{full}");
+    let (code, _, err) = eom(&["derive", &model, "--summary", "--full"]);
+    assert_eq!(code, 2, "{err}");
+}

@@ -31,17 +31,25 @@ pub struct Args {
     /// characters, not the full equations first.
     #[arg(long)]
     pub truncated_only: bool,
+    /// Print a summary of the derivation (sizes of each part, node counts)
+    /// instead of the equations. On a terminal this is the default for a
+    /// derivation longer than 40 000 characters (the launcher's is 420 kB).
+    #[arg(long, conflicts_with = "full")]
+    pub summary: bool,
+    /// Print the whole derivation, on a terminal too.
+    #[arg(long)]
+    pub full: bool,
 }
 
+/// Above this many characters a derivation printed to a terminal is
+/// summarized unless `--full` is given (piped or redirected, it is printed
+/// whole).
+pub const TERMINAL_LIMIT: usize = 40_000;
+
 /// Runs `eom derive`.
-pub fn run(
-    model: &Path,
-    latex: bool,
-    linearize: bool,
-    small: Option<Vec<String>>,
-    order: Option<usize>,
-    truncated_only: bool,
-) -> Result<(), Fail> {
+pub fn run(a: Args) -> Result<(), Fail> {
+    let Args { model, latex, linearize, small, order, truncated_only, summary, full } = a;
+    let model = model.as_path();
     let it = load(model)?;
     let syntax = if latex { Syntax::Latex } else { Syntax::Text };
     let declared = it.eq.model.small.clone();
@@ -56,7 +64,13 @@ pub fn run(
         ));
     }
     if !truncated_only {
-        emit(describe(&it, syntax));
+        let listing = describe(&it, syntax);
+        let terminal = std::io::IsTerminal::is_terminal(&std::io::stdout());
+        if summary || (!full && terminal && listing.text().len() > TERMINAL_LIMIT) {
+            emit(listing.summary(model));
+        } else {
+            emit(listing.text());
+        }
     }
     if linearize {
         emit(describe_jacobians(&it, syntax));
@@ -71,8 +85,52 @@ pub fn run(
     Ok(())
 }
 
+/// The listing of `eom derive`, by part: the header, then each part's
+/// title, entry count and text.
+struct Listing {
+    header: String,
+    parts: Vec<(&'static str, usize, String)>,
+    footer: String,
+}
+
+impl Listing {
+    /// The whole listing.
+    fn text(&self) -> String {
+        let mut s = self.header.clone();
+        for (_, _, t) in &self.parts {
+            s += t;
+        }
+        s + &self.footer
+    }
+
+    /// What each part holds and how long it is printed, without the
+    /// expressions.
+    fn summary(&self, model: &Path) -> String {
+        let mut s = self.header.clone();
+        s += "a summary of the derivation (each part's entries and printed size):\n";
+        for (title, n, t) in &self.parts {
+            s += &format!("  {title}: {n} entries, {}\n", size(t.len()));
+        }
+        s += &self.footer;
+        s + &format!(
+            "the whole derivation is {} long: `eom derive {m} --full`, or pipe it (`eom derive {m} | less`)\n",
+            size(self.text().len()),
+            m = model.display()
+        )
+    }
+}
+
+/// A printed size in characters, kB or MB.
+fn size(n: usize) -> String {
+    match n {
+        0..1_000 => format!("{n} characters"),
+        1_000..1_000_000 => format!("{:.0} kB", n as f64 / 1e3),
+        _ => format!("{:.1} MB", n as f64 / 1e6),
+    }
+}
+
 /// The readable listing of `eom derive`.
-fn describe(it: &Interpreter, syntax: Syntax) -> String {
+fn describe(it: &Interpreter, syntax: Syntax) -> Listing {
     let eq = &it.eq;
     let m = &eq.model;
     let p = eq.pool();
@@ -80,9 +138,9 @@ fn describe(it: &Interpreter, syntax: Syntax) -> String {
     let (nq, nv) = (eq.nq(), eq.nv());
     let vnames: Vec<String> = m.velocities.iter().map(|v| p.symbol(v.sym).name.clone()).collect();
     let qnames: Vec<String> = m.coords.elements.iter().map(|c| c.name.clone()).collect();
-    let mut s = String::new();
     let c = eq.counts();
     if syntax == Syntax::Latex {
+        let mut s = String::new();
         s += &format!("% model {}: {} coordinates, {} velocities\n\\begin{{align}}\n", m.name, nq, nv);
         for i in 0..nv {
             for j in i..nv {
@@ -109,38 +167,60 @@ fn describe(it: &Interpreter, syntax: Syntax) -> String {
             show(eq.potential),
             show(eq.dissipation)
         );
-        return s;
+        let n = eq.mass.iter().filter(|e| !p.is_zero(**e)).count() + nv + nq + 3;
+        return Listing {
+            header: String::new(),
+            parts: vec![("equations in LaTeX (M, f, der(q), T, U, D)", n, s)],
+            footer: String::new(),
+        };
     }
-    s += &format!("model {}: {} coordinates, {} velocities\n", m.name, nq, nv);
-    s += &format!("coordinates q: {}\nvelocities w: {}\n\n", qnames.join(", "), vnames.join(", "));
-    s += "mass matrix M (symmetric; non-zero entries of the upper triangle):\n";
+    let header = format!(
+        "model {}: {} coordinates, {} velocities\ncoordinates q: {}\nvelocities w: {}\n\n",
+        m.name,
+        nq,
+        nv,
+        qnames.join(", "),
+        vnames.join(", ")
+    );
+    let mut mass = String::from("mass matrix M (symmetric; non-zero entries of the upper triangle):\n");
+    let mut entries = 0;
     for i in 0..nv {
         for j in i..nv {
             let e = eq.mass[i * nv + j];
             if !p.is_zero(e) {
-                s += &format!("  M[{}, {}] = {}\n", vnames[i], vnames[j], show(e));
+                mass += &format!("  M[{}, {}] = {}\n", vnames[i], vnames[j], show(e));
+                entries += 1;
             }
         }
     }
-    s += "\nforces f (M der(w) = f):\n";
+    let mut forces = String::from("\nforces f (M der(w) = f):\n");
     for (vn, f) in vnames.iter().zip(&eq.forces) {
-        s += &format!("  f[{vn}] = {}\n", show(*f));
+        forces += &format!("  f[{vn}] = {}\n", show(*f));
     }
-    s += "\nkinematics der(q) = B w:\n";
+    let mut kinematics = String::from("\nkinematics der(q) = B w:\n");
     for (qn, r) in qnames.iter().zip(&eq.rates) {
-        s += &format!("  der({qn}) = {}\n", show(*r));
+        kinematics += &format!("  der({qn}) = {}\n", show(*r));
     }
-    s += &format!(
+    let energies = format!(
         "\nenergies:\n  T = {}\n  U = {}\n  D = {}\n",
         show(eq.kinetic),
         show(eq.potential),
         show(eq.dissipation)
     );
-    s += &format!(
+    let footer = format!(
         "\nnode counts: energies {} (tree) / {} (DAG); equations {} (tree) / {} (DAG); {} operations after CSE\n",
         c.energies.tree, c.energies.dag, c.equations.tree, c.equations.dag, c.cse_ops
     );
-    s
+    Listing {
+        header,
+        parts: vec![
+            ("mass matrix M (non-zero entries of the upper triangle)", entries, mass),
+            ("forces f", nv, forces),
+            ("kinematics der(q) = B w", nq, kinematics),
+            ("energies T, U, D", 3, energies),
+        ],
+        footer,
+    }
 }
 
 /// The symbolic Jacobians of `eom derive --linearize`.
