@@ -10,6 +10,7 @@ mod common;
 
 mod architecture;
 mod closed_forms;
+mod docs;
 mod examples;
 mod hamel;
 mod launcher;
