@@ -232,20 +232,24 @@ fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
 }
 
 /// Which line series of a panel to draw dashed: those that lie within
-/// 0.5 % of the panel's vertical span `span` of an earlier line series on
-/// the same abscissae at every point, so that a curve hidden under another
-/// still shows (both tanks' first slosh modes, the calm and wind
-/// altitudes, a frozen reaction under its hinge load).
+/// 1 % of the panel's vertical span `span` (two line widths at the figures'
+/// size) of an earlier line series on the same abscissae at 90 % of their
+/// points or more, so that a curve hidden under another still shows (both
+/// tanks' first slosh modes, the calm and wind altitudes, a frozen
+/// reaction under its hinge load).
 fn coinciding(panel: &Panel, span: f64) -> Vec<bool> {
     let s = &panel.series;
     let close = |a: &Series, b: &Series| {
-        a.shade.is_none()
-            && b.shade.is_none()
-            && a.x.len() == b.x.len()
-            && a.y.len() == b.y.len()
-            && !a.y.is_empty()
-            && a.x.iter().zip(b.x).all(|(p, q)| p == q)
-            && a.y.iter().zip(&b.y).all(|(p, q)| !(p.is_finite() && q.is_finite()) || (p - q).abs() <= 5e-3 * span)
+        if a.shade.is_some() || b.shade.is_some() || a.x.len() != b.x.len() || a.y.len() != b.y.len() {
+            return false;
+        }
+        if a.y.is_empty() || a.x.iter().zip(b.x).any(|(p, q)| p != q) {
+            return false;
+        }
+        let pairs = a.y.iter().zip(&b.y).filter(|(p, q)| p.is_finite() && q.is_finite());
+        let (n, near) =
+            pairs.fold((0usize, 0usize), |(n, k), (p, q)| (n + 1, k + usize::from((p - q).abs() <= 1e-2 * span)));
+        n > 0 && near * 10 >= n * 9
     };
     (0..s.len()).map(|i| (0..i).any(|j| close(&s[j], &s[i]))).collect()
 }
@@ -514,6 +518,28 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
 
 #[cfg(test)]
 mod tests {
+    /// A curve within a line width of an earlier one over most of the
+    /// panel is dashed; one that departs from it is not.
+    #[test]
+    fn a_hidden_curve_is_dashed() {
+        let x: Vec<f64> = (0..100).map(f64::from).collect();
+        let base: Vec<f64> = x.iter().map(|t| t * t).collect();
+        let span = 99.0 * 99.0;
+        let near: Vec<f64> = base.iter().map(|y| y + 0.005 * span).collect();
+        let apart: Vec<f64> = base.iter().enumerate().map(|(i, y)| if i < 50 { *y } else { y + 0.1 * span }).collect();
+        let s = |y: &Vec<f64>| Series { label: String::new(), x: &x, y: y.clone(), shade: None };
+        let p = Panel {
+            title: String::new(),
+            x_label: "",
+            y_label: "",
+            x_range: None,
+            series: vec![s(&base), s(&near), s(&apart)],
+            markers: false,
+            log_x: false,
+        };
+        assert_eq!(coinciding(&p, span), [false, true, false]);
+    }
+
     use super::*;
 
     fn panel(shade: bool, x: &[f64]) -> Panel<'_> {
