@@ -30,12 +30,15 @@ fn fmu(c: &mut Criterion) {
     let x = model.start_state();
     model.load_state(&mut syms, point.t, &x);
     let mut dx = vec![0.0; x.len()];
+    // what is timed is a successful evaluation, not an error's early return
+    model.derivatives(&syms, &mut dx).expect("der(x) at the lift-off state");
     let mut g = c.benchmark_group("fmu");
     g.bench_function("launcher_2x3x2/fmu_tape", |b| {
         b.iter(|| model.derivatives(black_box(&syms), &mut dx).map(|_| dx[30]))
     });
     let mut inst = Instance::with_model("bench", Kind::ModelExchange, model);
     inst.enter_initialization("bench").expect("init");
+    inst.derivatives("bench").expect("der(x) through the instance");
     g.bench_function("launcher_2x3x2/fmu_call", |b| b.iter(|| black_box(&inst).derivatives("bench").map(|d| d[30])));
     let v: serde_json::Value = serde_json::from_str(&text).expect("json");
     let p: LauncherParameters = serde_json::from_value(v["parameters"].clone()).expect("parameters");
@@ -43,6 +46,7 @@ fn fmu(c: &mut Criterion) {
     let u: LauncherInputs = serde_json::from_value(v["inputs"].clone()).expect("inputs");
     let q = SVector::<f64, 23>::from_column_slice(&x[..23]);
     let w = SVector::<f64, 22>::from_column_slice(&x[23..]);
+    Launcher::accelerations(point.t, &q, &w, &p, &r, &u).expect("the compiled accelerations");
     g.bench_function("launcher_2x3x2/compiled", |b| {
         b.iter(|| {
             Launcher::accelerations(black_box(point.t), black_box(&q), black_box(&w), black_box(&p), &r, black_box(&u))
