@@ -65,11 +65,12 @@ pub fn run(a: Args) -> Result<(), Fail> {
     }
     if !truncated_only {
         let listing = describe(&it, syntax);
+        let text = listing.text();
         let terminal = std::io::IsTerminal::is_terminal(&std::io::stdout());
-        if summary || (!full && terminal && listing.text().len() > TERMINAL_LIMIT) {
-            emit(listing.summary(model));
+        if summary || (!full && terminal && text.len() > TERMINAL_LIMIT) {
+            emit(listing.summary(model, text.len()));
         } else {
-            emit(listing.text());
+            emit(text);
         }
     }
     if linearize {
@@ -104,8 +105,8 @@ impl Listing {
     }
 
     /// What each part holds and how long it is printed, without the
-    /// expressions.
-    fn summary(&self, model: &Path) -> String {
+    /// expressions; `whole` is the length of [`Listing::text`].
+    fn summary(&self, model: &Path, whole: usize) -> String {
         let mut s = self.header.clone();
         s += "a summary of the derivation (each part's entries and printed size):\n";
         for (title, n, t) in &self.parts {
@@ -114,7 +115,7 @@ impl Listing {
         s += &self.footer;
         s + &format!(
             "the whole derivation is {} long: `eom derive {m} --full`, or pipe it (`eom derive {m} | less`)\n",
-            size(self.text().len()),
+            size(whole),
             m = model.display()
         )
     }

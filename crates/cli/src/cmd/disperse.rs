@@ -3,7 +3,7 @@
 use super::{Fail, emit};
 use eom::flight::error::FlyError;
 use eom::studies::dispersion::shard::Shard;
-use eom::studies::dispersion::statistics::Statistics;
+use eom::studies::dispersion::statistics::{PERCENTILES, Statistics, runs_to_bound};
 use eom::studies::dispersion::table::{Row, Status};
 use eom::studies::dispersion::{self, Report};
 use std::path::{Path, PathBuf};
@@ -203,6 +203,7 @@ fn table(st: &Statistics) -> String {
     let mut s = format!("{} runs, {} ok, {} failed (case {}, seed {})\n", st.runs, st.ok, st.failed, st.case, st.seed);
     s += &format!("{:<28} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "metric", "mean", "P50", "P99", "P99.73", "max");
     let f = |v: Option<f64>| v.map(|x| format!("{x:>12.5}")).unwrap_or_else(|| format!("{:>12}", "–"));
+    let shown = [("p50", "P50"), ("p99", "P99"), ("p99_73", "P99.73")];
     let mut unresolved: Vec<(&str, f64)> = Vec::new();
     for m in &st.metrics {
         // a percentile the runs cannot bound (no 95 % interval inside the
@@ -211,7 +212,8 @@ fn table(st: &Statistics) -> String {
             let bounded = m.confidence_95.iter().any(|(n, ci)| n == k && ci.is_some());
             m.percentiles.iter().find(|(n, _)| n == k).and_then(|(_, v)| *v).filter(|_| bounded)
         };
-        for (k, label, p) in [("p50", "P50", 50.0), ("p99", "P99", 99.0), ("p99_73", "P99.73", 99.73)] {
+        for (k, label) in shown {
+            let p = PERCENTILES.iter().find(|(n, _)| *n == k).map_or(f64::NAN, |(_, p)| *p);
             if m.count > 0 && pct(k).is_none() && !unresolved.iter().any(|(l, _)| *l == label) {
                 unresolved.push((label, p));
             }
@@ -227,11 +229,8 @@ fn table(st: &Statistics) -> String {
         );
     }
     if !unresolved.is_empty() {
-        // the count from which the largest value bounds the percentile from
-        // above with 97.5 %: pⁿ ≤ 2.5 %
-        let need = |p: f64| (0.025f64.ln() / (p / 100.0).ln()).ceil();
         let names: Vec<String> =
-            unresolved.into_iter().map(|(label, p)| format!("{label} (it needs {} runs)", need(p))).collect();
+            unresolved.into_iter().map(|(label, p)| format!("{label} (it needs {} runs)", runs_to_bound(p))).collect();
         s += &format!(
             "–: {} of {} runs cannot be bounded by a distribution-free 95 % confidence interval inside the values; \
              statistics.json has each percentile with its interval\n",

@@ -45,33 +45,10 @@ pub fn correlation(x: &[f64], y: &[f64]) -> f64 {
     if sxx > 0.0 && syy > 0.0 { sxy / (sxx * syy).sqrt() } else { 0.0 }
 }
 
-/// The numeric options of each drawn value of a campaign's scenario (its
-/// `scenario.toml`, `[[dispersions.values]]` in the campaign's order):
-/// `Some(options)` for a `choice` of numbers, whose draw is an option's
-/// index; `None` for any other draw.
-pub fn numeric_choices(scenario_toml: &str, drawn: usize) -> Vec<Option<Vec<f64>>> {
-    let table: Option<toml::Table> = scenario_toml.parse().ok();
-    let values = table
-        .as_ref()
-        .and_then(|t| t.get("dispersions"))
-        .and_then(|d| d.get("values"))
-        .and_then(|v| v.as_array())
-        .cloned()
-        .unwrap_or_default();
-    (0..drawn)
-        .map(|i| {
-            let v = values.get(i)?;
-            if v.get("distribution").and_then(|d| d.as_str()) != Some("choice") {
-                return None;
-            }
-            let opts = v.get("options")?.as_array()?;
-            opts.iter().map(|o| o.as_float().or_else(|| o.as_integer().map(|k| k as f64))).collect()
-        })
-        .collect()
-}
-
-/// Writes every figure of the campaign into `dir`; `choices` from
-/// [`numeric_choices`] (empty: every draw by its drawn value).
+/// Writes every figure of the campaign into `dir`; `choices` per drawn
+/// value, its options where it is a choice of numbers
+/// ([`super::spec::Dispersion::numeric_options`]; empty: every draw by its
+/// drawn value).
 pub fn all(dir: &Path, c: &Campaign, rows: &[Row], choices: &[Option<Vec<f64>>]) -> Result<(), FlyError> {
     let ok: Vec<&Row> = rows.iter().filter(|r| r.status == Status::Ok).collect();
     for (name, label) in MAIN {

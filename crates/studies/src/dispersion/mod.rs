@@ -479,8 +479,16 @@ fn finish(out: &Path, campaign: &Campaign, dirs: &[PathBuf]) -> Result<statistic
     write_atomic(&out.join("statistics.json"), crate::output::json(&stats).as_bytes())?;
     let fdir = out.join("figures");
     std::fs::create_dir_all(&fdir).map_err(io(&fdir))?;
-    let scenario = dirs.first().and_then(|d| std::fs::read_to_string(d.join(SCENARIO_FILE)).ok()).unwrap_or_default();
-    figures::all(&fdir, campaign, &rows, &figures::numeric_choices(&scenario, campaign.drawn.len()))?;
+    // the drawn values' options, from the campaign's canonical scenario
+    let choices: Vec<Option<Vec<f64>>> = dirs
+        .first()
+        .and_then(|d| std::fs::read_to_string(d.join(SCENARIO_FILE)).ok())
+        .and_then(|text| text.parse::<toml::Table>().ok())
+        .and_then(|mut t| t.remove("dispersions"))
+        .and_then(|d| d.try_into::<Dispersions>().ok())
+        .map(|d| d.values.iter().map(spec::Dispersion::numeric_options).collect())
+        .unwrap_or_default();
+    figures::all(&fdir, campaign, &rows, &choices)?;
     Ok(stats)
 }
 

@@ -323,6 +323,16 @@ pub fn to_value(sc: &Scenario) -> Result<toml::Value, String> {
 }
 
 impl Dispersion {
+    /// A `choice` of numbers: its options as numbers (the draw is the
+    /// index of one); `None` for any other draw, or a choice of other
+    /// values (tables, strings).
+    pub fn numeric_options(&self) -> Option<Vec<f64>> {
+        if self.distribution != Kind::Choice {
+            return None;
+        }
+        self.options.as_ref()?.iter().map(|o| o.as_float().or_else(|| o.as_integer().map(|k| k as f64))).collect()
+    }
+
     /// The checked distribution (call [`check`] first: this assumes the
     /// parameters it asks for are there).
     pub fn distribution(&self) -> Distribution1 {
@@ -358,19 +368,25 @@ impl Problems {
 /// all read, every value ([`check`]).
 pub fn read(sc: &Scenario) -> Result<Option<Dispersions>, Vec<ScenarioError>> {
     let Some(table) = &sc.dispersions else { return Ok(None) };
-    let reference = reference().get("dispersions").cloned().unwrap_or(toml::Value::Boolean(false));
-    let ds: Dispersions = read_all(table.clone(), &reference, "dispersions")?;
+    let ds = read_keys(table.clone())?;
     let errors = check(sc, &ds);
     if errors.is_empty() { Ok(Some(ds)) } else { Err(errors) }
 }
 
+/// The table's keys read into [`Dispersions`], every key error at once
+/// (repaired from the built-in scenario's table, as the scenario's own).
+fn read_keys(table: toml::Value) -> Result<Dispersions, Vec<ScenarioError>> {
+    let reference = reference().get("dispersions").cloned().unwrap_or(toml::Value::Boolean(false));
+    read_all(table, &reference, "dispersions")
+}
+
 /// Reads a scenario and its `[dispersions]`: every problem of both at
-/// once ([`Scenario::from_toml`], [`read`]). The dispersions' values are
-/// checked once the rest of the scenario reads (their draws are tried on
-/// it).
+/// once ([`Scenario::from_toml`], [`read`]), at most
+/// [`MAX_KEY_ERRORS`](eom_flight::scenario::MAX_KEY_ERRORS) key errors in
+/// all. The dispersions' values are checked once the rest of the scenario
+/// reads (their draws are tried on it).
 pub fn read_scenario(text: &str) -> Result<(Scenario, Option<Dispersions>), Vec<ScenarioError>> {
-    let sc = Scenario::from_toml(text);
-    match sc {
+    match Scenario::from_toml(text) {
         Ok(sc) => {
             let ds = read(&sc)?;
             Ok((sc, ds))
@@ -379,11 +395,9 @@ pub fn read_scenario(text: &str) -> Result<(Scenario, Option<Dispersions>), Vec<
             // the dispersions' key errors too, though their values cannot
             // be tried on a scenario that does not read
             let table = text.parse::<toml::Table>().ok().and_then(|mut t| t.remove("dispersions"));
-            if let Some(table) = table {
-                let reference = reference().get("dispersions").cloned().unwrap_or(toml::Value::Boolean(false));
-                if let Err(more) = read_all::<Dispersions>(table, &reference, "dispersions") {
-                    errors.extend(more);
-                }
+            if let Some(Err(more)) = table.map(read_keys) {
+                errors.extend(more);
+                errors.truncate(eom_flight::scenario::MAX_KEY_ERRORS);
             }
             Err(errors)
         }

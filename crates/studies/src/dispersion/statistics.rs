@@ -136,6 +136,16 @@ pub fn order_statistic_ranks(n: usize, p: f64, alpha: f64) -> Option<(usize, usi
     }
 }
 
+/// The fewest values whose order statistics bound percentile `p` (%) with
+/// 95 % ([`order_statistic_ranks`] is `Some` from this count on): the
+/// extreme value on the percentile's far side bounds it with 97.5 % once
+/// `qⁿ ≤ 2.5 %`, `q = max(p, 1 − p)` as a fraction, so `n = ⌈ln 0.025 /
+/// ln q⌉` (368 for P99, 1 365 for P99.73).
+pub fn runs_to_bound(p: f64) -> usize {
+    let q = (p / 100.0).max(1.0 - p / 100.0);
+    (0.025f64.ln() / q.ln()).ceil() as usize
+}
+
 /// The distribution-free 95 % confidence interval of percentile `p` (%) of
 /// `sorted` (ascending): `[x_(r), x_(s)]` with the ranks of
 /// [`order_statistic_ranks`]; `None` where the values are too few.
@@ -232,11 +242,12 @@ mod tests {
     /// P99.73 and 367 for P99.
     #[test]
     fn high_percentiles_need_enough_runs() {
-        for (p, need) in [(0.9973f64, 1365usize), (0.99, 368)] {
-            let bound = (0.025f64.ln() / p.ln()).ceil() as usize;
-            assert!(bound <= need && need <= bound + 1, "{p}: {bound}");
-            assert_eq!(order_statistic_ranks(need - 2, p, 0.05), None, "{p}");
-            assert!(order_statistic_ranks(need + 50, p, 0.05).is_some(), "{p}");
+        // ln 0.025 / ln 0.9973 = 1364.4, ln 0.025 / ln 0.99 = 367.0,
+        // ln 0.025 / ln 0.5 = 5.3 (the median of 6 values, above)
+        for (p, need) in [(99.73, 1365usize), (99.0, 368), (50.0, 6), (1.0, 368)] {
+            assert_eq!(runs_to_bound(p), need, "P{p}");
+            assert_eq!(order_statistic_ranks(need - 1, p / 100.0, 0.05), None, "P{p}");
+            assert!(order_statistic_ranks(need + 50, p / 100.0, 0.05).is_some(), "P{p}");
         }
     }
 
