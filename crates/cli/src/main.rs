@@ -124,29 +124,14 @@ const MAX_LINE: usize = 1000;
 fn run(cmd: Command) -> Result<(), Fail> {
     match cmd {
         Command::Derive(a) => cmd::derive::run(a),
-        Command::Eval(cmd::eval::Args { model, state }) => cmd::eval::run(&model, &state),
-        Command::Simulate(cmd::simulate::Args { model, state, until, out, method, dt, tol }) => {
-            cmd::simulate::run(&model, &state, until, out, method, dt, tol)
-        }
-        Command::Fly(cmd::fly::Args { scenario, out, quiet, check }) => {
-            cmd::fly::run(scenario.as_deref(), &out, quiet, check)
-        }
-        Command::Stability(cmd::stability::Args { scenario, times, out, quiet }) => {
-            cmd::stability::run(scenario.as_deref(), times.as_deref(), &out, quiet)
-        }
-        Command::Disperse(cmd::disperse::Args { scenario, runs, seed, shard, shards, only, threads, out, quiet }) => {
-            let opts = cmd::disperse::Options { runs, seed, shard, shards, only, threads, quiet };
-            cmd::disperse::run(scenario.as_deref(), &opts, &out)
-        }
-        Command::Fmu(cmd::fmu::Args { model, state, fmi, tolerance, integrator, out }) => {
-            cmd::fmu::run(&model, state.as_deref(), fmi, tolerance, integrator, &out)
-        }
-        Command::State(cmd::state::Args { scenario, case, at, model, out }) => {
-            cmd::state::run(scenario.as_deref(), &case, at, model.as_deref(), &out)
-        }
-        Command::Merge(cmd::disperse::MergeArgs { dirs, out, quiet }) => cmd::disperse::merge(&dirs, &out, quiet),
-        Command::Tank(cmd::tank::Args { diameter, fill_height, density, modes, acceleration, damping, json }) => {
-            cmd::tank::run(diameter, fill_height, density, modes, acceleration, damping, json)
-        }
+        Command::Eval(a) => cmd::eval::run(a),
+        Command::Simulate(a) => cmd::simulate::run(a),
+        Command::Fmu(a) => cmd::fmu::run(a),
+        Command::State(a) => cmd::state::run(a),
+        Command::Fly(a) => cmd::fly::run(a),
+        Command::Stability(a) => cmd::stability::run(a),
+        Command::Disperse(a) => cmd::disperse::run(a),
+        Command::Merge(a) => cmd::disperse::merge(a),
+        Command::Tank(a) => cmd::tank::run(a),
     }
 }

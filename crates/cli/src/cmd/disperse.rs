@@ -56,24 +56,6 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// The options of `eom disperse`.
-pub struct Options {
-    /// Runs in the campaign.
-    pub runs: u64,
-    /// Seed.
-    pub seed: u64,
-    /// `--shard K/N`.
-    pub shard: Option<String>,
-    /// `--shards N` (Kubernetes).
-    pub shards: Option<u64>,
-    /// `--only I`.
-    pub only: Option<u64>,
-    /// Worker threads.
-    pub threads: Option<usize>,
-    /// No progress bar.
-    pub quiet: bool,
-}
-
 fn fail(e: FlyError) -> Fail {
     match e {
         FlyError::Scenario(_) | FlyError::Output { .. } => Fail(2, e.to_string()),
@@ -104,7 +86,7 @@ fn row_json(c: &dispersion::Campaign, r: &Row) -> String {
 
 /// The shard to fly: `--shard`, else the job array's environment, else
 /// the whole campaign (exit 2 on a bad value).
-fn shard(opts: &Options) -> Result<Shard, Fail> {
+fn shard(opts: &Args) -> Result<Shard, Fail> {
     match &opts.shard {
         Some(s) => Shard::parse(s).map_err(|e| Fail(2, format!("--shard: expected {e}"))),
         None => Shard::from_env(&|k| std::env::var(k).ok(), opts.shards)
@@ -116,8 +98,9 @@ fn shard(opts: &Options) -> Result<Shard, Fail> {
 /// `eom disperse`: checks the scenario and options (exit 2), flies the
 /// design flight, then the shard's runs with a progress bar (runs, failures,
 /// ETA), and prints the summary table; `--only I` prints run I's row.
-pub fn run(scenario: Option<&Path>, opts: &Options, out: &Path) -> Result<(), Fail> {
-    let sc = super::scenario(scenario)?;
+pub fn run(opts: Args) -> Result<(), Fail> {
+    let out = opts.out.as_path();
+    let sc = super::scenario(opts.scenario.as_deref())?;
     let max = dispersion::MAX_RUNS;
     if opts.runs == 0 || opts.runs > max {
         return Err(Fail(2, format!("--runs: expected 1 to {max} runs, got {}", opts.runs)));
@@ -125,7 +108,7 @@ pub fn run(scenario: Option<&Path>, opts: &Options, out: &Path) -> Result<(), Fa
     if opts.threads == Some(0) {
         return Err(Fail(2, "--threads: expected at least 1 thread, got 0".into()));
     }
-    let shard = shard(opts)?;
+    let shard = shard(&opts)?;
     let p = dispersion::prepare(&sc).map_err(fail)?;
     if let Some(i) = opts.only {
         if i >= opts.runs {
@@ -164,8 +147,10 @@ pub fn run(scenario: Option<&Path>, opts: &Options, out: &Path) -> Result<(), Fa
 
 /// `eom merge`: joins the shard folders into `out` (exit 2 naming what does
 /// not fit).
-pub fn merge(dirs: &[PathBuf], out: &Path, quiet: bool) -> Result<(), Fail> {
-    let report = dispersion::merge(dirs, out).map_err(fail)?;
+pub fn merge(a: MergeArgs) -> Result<(), Fail> {
+    let MergeArgs { dirs, out, quiet } = a;
+    let out = out.as_path();
+    let report = dispersion::merge(&dirs, out).map_err(fail)?;
     if !quiet {
         emit(summary(&report, 0.0, out));
     }

@@ -2,7 +2,6 @@
 
 use super::{Fail, emit, load, read};
 use eom::state::parse_state;
-use std::path::Path;
 
 use std::path::PathBuf;
 
@@ -17,7 +16,8 @@ pub struct Args {
 }
 
 /// Runs `eom eval`.
-pub fn run(model: &Path, state: &Path) -> Result<(), Fail> {
+pub fn run(a: Args) -> Result<(), Fail> {
+    let (model, state) = (a.model.as_path(), a.state.as_path());
     let it = load(model)?;
     let point = parse_state(&it.eq, &read(state)?).map_err(|e| Fail(2, e.to_string()))?;
     let out = it

@@ -1,7 +1,6 @@
 //! `eom fly`: flies the paper's launcher or a scenario file.
 
 use super::{Fail, emit};
-use std::path::Path;
 
 use std::path::PathBuf;
 
@@ -26,7 +25,9 @@ pub struct Args {
 /// `eom fly`: checks the scenario (exit 2 naming every bad key), flies its
 /// cases with a progress bar, prints the summary table (exit 1 on a
 /// numerical failure, with its time and state).
-pub fn run(scenario: Option<&Path>, out: &Path, quiet: bool, check: bool) -> Result<(), Fail> {
+pub fn run(a: Args) -> Result<(), Fail> {
+    let Args { scenario, out, quiet, check } = a;
+    let (scenario, out) = (scenario.as_deref(), out.as_path());
     use eom::flight::error::FlyError;
     use eom::studies::fly::fly;
     use eom::studies::fly::summary::table;

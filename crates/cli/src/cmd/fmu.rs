@@ -57,14 +57,9 @@ pub fn bundled_state(model: &Path) -> Option<PathBuf> {
 }
 
 /// Runs `eom fmu`.
-pub fn run(
-    model: &Path,
-    state: Option<&Path>,
-    fmi: FmiVersion,
-    tolerance: f64,
-    integrator: IntegratorName,
-    out: &Path,
-) -> Result<(), Fail> {
+pub fn run(a: Args) -> Result<(), Fail> {
+    let Args { model, state, fmi, tolerance, integrator, out } = a;
+    let (model, state, out) = (model.as_path(), state.as_deref(), out.as_path());
     if out.extension().and_then(|e| e.to_str()) != Some("fmu") {
         return Err(Fail(2, format!("--out `{}` must name a file ending in .fmu", out.display())));
     }

@@ -3,7 +3,7 @@
 use super::{Fail, emit, load, read};
 use eom::runtime::{CsvRecorder, Method, Options, integrate};
 use eom::state::parse_state;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The command line of `eom simulate`.
 #[derive(clap::Args)]
@@ -50,15 +50,9 @@ pub const TOL_MAX: f64 = 1e-2;
 pub const MAX_ROWS: usize = 10_000_000;
 
 /// Runs `eom simulate`.
-pub fn run(
-    model: &Path,
-    state: &Path,
-    until: f64,
-    out: Option<PathBuf>,
-    method: MethodName,
-    dt: f64,
-    tol: f64,
-) -> Result<(), Fail> {
+pub fn run(a: Args) -> Result<(), Fail> {
+    let Args { model, state, until, out, method, dt, tol } = a;
+    let (model, state) = (model.as_path(), state.as_path());
     let it = load(model)?;
     let point = parse_state(&it.eq, &read(state)?).map_err(|e| Fail(2, e.to_string()))?;
     if !(dt > 0.0 && dt.is_finite()) {

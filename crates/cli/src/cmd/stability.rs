@@ -1,7 +1,6 @@
 //! `eom stability`: frozen-time stability along the nominal trajectory.
 
 use super::{Fail, emit};
-use std::path::Path;
 
 use std::path::PathBuf;
 
@@ -36,7 +35,9 @@ fn parse_times(spec: &str) -> Result<(f64, f64, f64), Fail> {
 /// nominal flights, linearizes and analyses at every time with a progress
 /// bar, writes the tables and figures and prints the summary (exit 1 on a
 /// numerical failure).
-pub fn run(scenario: Option<&Path>, times: Option<&str>, out: &Path, quiet: bool) -> Result<(), Fail> {
+pub fn run(a: Args) -> Result<(), Fail> {
+    let Args { scenario, times, out, quiet } = a;
+    let (scenario, times, out) = (scenario.as_deref(), times.as_deref(), out.as_path());
     use eom::flight::error::FlyError;
     use eom::studies::stability;
     let sc = super::scenario(scenario)?;

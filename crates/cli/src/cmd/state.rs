@@ -6,7 +6,6 @@ use eom::interp::Interpreter;
 use eom::state::{Point, to_json};
 use eom::symbolic::algebra::expr::SymKind;
 use std::collections::HashMap;
-use std::path::Path;
 
 use std::path::PathBuf;
 
@@ -32,8 +31,10 @@ pub struct Args {
 }
 
 /// Runs `eom state`.
-pub fn run(scenario_path: Option<&Path>, case: &str, at: f64, model: Option<&Path>, out: &Path) -> Result<(), Fail> {
-    let sc = scenario(scenario_path)?;
+pub fn run(a: Args) -> Result<(), Fail> {
+    let Args { scenario: scenario_path, case, at, model, out } = a;
+    let (case, model, out) = (case.as_str(), model.as_deref(), out.as_path());
+    let sc = scenario(scenario_path.as_deref())?;
     let it = match model {
         Some(m) => super::load(m)?,
         None => Interpreter::from_text(eom::flight::launcher::MODEL_TEXT)

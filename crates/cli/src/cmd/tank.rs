@@ -30,15 +30,8 @@ pub struct Args {
 }
 
 /// Runs `eom tank`.
-pub fn run(
-    diameter: f64,
-    fill_height: f64,
-    density: f64,
-    modes: usize,
-    acceleration: f64,
-    damping: f64,
-    json: bool,
-) -> Result<(), Fail> {
+pub fn run(a: Args) -> Result<(), Fail> {
+    let Args { diameter, fill_height, density, modes, acceleration, damping, json } = a;
     let tank = eom_models::tank::Tank { diameter, fill_height, density };
     let m = tank
         .pendulum_model(modes, acceleration, eom_models::tank::Damping::Ratio(damping))
