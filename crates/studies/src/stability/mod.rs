@@ -593,29 +593,34 @@ fn stabilization_name(s: response::Stabilization) -> &'static str {
 /// between gain and phase stabilization next to that time (its margin
 /// near 0 dB is then the peak rising through 0 dB, not a loss of margin).
 fn gain_margin_text(c: &ConfigSummary) -> String {
-    let Some(e) = &c.min_gain_stabilized_margin_db else { return "–".into() };
-    let change = c
-        .stabilization_changes
-        .iter()
-        .find(|ch| ch.label == e.label && (ch.previous_time_s == e.time_s || ch.time_s == e.time_s));
-    match change {
-        Some(ch) => format!(
-            "{:.1} dB at {:.0} s ({}, {}-stabilized from {:.0} s)",
-            e.value, e.time_s, e.label, ch.to, ch.time_s
-        ),
-        None => format!("{:.1} dB at {:.0} s ({})", e.value, e.time_s, e.label),
+    let noted = c.min_gain_stabilized_margin_db.as_ref().map(|e| {
+        let change = c
+            .stabilization_changes
+            .iter()
+            .find(|ch| ch.label == e.label && (ch.previous_time_s == e.time_s || ch.time_s == e.time_s));
+        match change {
+            Some(ch) => {
+                Extreme { label: format!("{}, {}-stabilized from {:.0} s", e.label, ch.to, ch.time_s), ..e.clone() }
+            }
+            None => e.clone(),
+        }
+    });
+    extreme_text(&noted, "dB", 1.0, 1)
+}
+
+/// An extreme as the table prints it: the value times `scale` with
+/// `digits` decimals, its unit, time and label; `–` for none.
+fn extreme_text(e: &Option<Extreme>, unit: &str, scale: f64, digits: usize) -> String {
+    match e {
+        Some(e) if e.label.is_empty() => format!("{:.*} {unit} at {:.0} s", digits, e.value * scale, e.time_s),
+        Some(e) => format!("{:.*} {unit} at {:.0} s ({})", digits, e.value * scale, e.time_s, e.label),
+        None => "–".into(),
     }
 }
 
 /// The summary as a text table.
 pub fn table(s: &StabilitySummary) -> String {
-    let ext = |e: &Option<Extreme>, unit: &str, scale: f64, digits: usize| -> String {
-        match e {
-            Some(e) if e.label.is_empty() => format!("{:.*} {unit} at {:.0} s", digits, e.value * scale, e.time_s),
-            Some(e) => format!("{:.*} {unit} at {:.0} s ({})", digits, e.value * scale, e.time_s, e.label),
-            None => "–".into(),
-        }
-    };
+    let ext = extreme_text;
     type Row<'a> = (&'a str, Box<dyn Fn(&ConfigSummary) -> String + 'a>);
     let rows: [Row; 10] = [
         ("min slosh damping", Box::new(|c| ext(&c.min_slosh_damping, "%", 100.0, 3))),
