@@ -4,10 +4,12 @@
 
 use std::process::Command;
 
-/// The packages `package` links at run time (names only).
-fn run_time_dependencies(package: &str) -> Vec<String> {
+/// The packages `package` links at run time (names only), with `cargo
+/// tree`'s further options `extra`.
+fn run_time_dependencies_with(package: &str, extra: &[&str]) -> Vec<String> {
     let out = Command::new(env!("CARGO"))
         .args(["tree", "-p", package, "-e", "normal,no-proc-macro", "--prefix", "none", "--offline"])
+        .args(extra)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap_or_else(|e| panic!("cargo tree: {e}"));
@@ -21,6 +23,11 @@ fn run_time_dependencies(package: &str) -> Vec<String> {
     names.sort();
     names.dedup();
     names
+}
+
+/// The packages `package` links at run time with its default features.
+fn run_time_dependencies(package: &str) -> Vec<String> {
+    run_time_dependencies_with(package, &[])
 }
 
 fn workspace_crates(deps: &[String]) -> Vec<&str> {
@@ -64,26 +71,6 @@ fn the_floors_stand_on_what_is_below_them() {
 /// compiles models links no engine, flight or FMU code.
 #[test]
 fn the_facade_without_features_is_the_macro_and_the_runtime() {
-    let out = Command::new(env!("CARGO"))
-        .args([
-            "tree",
-            "-p",
-            "eom",
-            "-e",
-            "normal,no-proc-macro",
-            "--prefix",
-            "none",
-            "--offline",
-            "--no-default-features",
-        ])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap_or_else(|e| panic!("cargo tree: {e}"));
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8_lossy(&out.stdout);
-    let mut eom: Vec<&str> =
-        text.lines().filter_map(|l| l.split_whitespace().next()).filter(|n| n.starts_with("eom-")).collect();
-    eom.sort();
-    eom.dedup();
-    assert_eq!(eom, ["eom-runtime", "eom-sparse", "eom-tape"], "{text}");
+    let deps = run_time_dependencies_with("eom", &["--no-default-features"]);
+    assert_eq!(workspace_crates(&deps), ["eom-runtime", "eom-sparse", "eom-tape"], "{deps:?}");
 }
