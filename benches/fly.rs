@@ -8,11 +8,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use eom_flight::PAPER_SCENARIO;
-use eom_flight::launcher::{Launcher, LauncherInputs};
+use eom_flight::launcher::{Launcher, LauncherInputs, LauncherParameters, LauncherRates};
 use eom_flight::run::{fly_case, steering};
 use eom_flight::scenario::Scenario;
-use eom_flight::sim::{Flight, NQ, NV};
-use eom_runtime::Model;
+use eom_flight::sim::Flight;
+use eom_runtime::{Flat, Model};
 use nalgebra::SVector;
 use std::hint::black_box;
 
@@ -77,14 +77,31 @@ fn fly(c: &mut Criterion) {
     let mut g = c.benchmark_group("rhs");
     g.bench_function("flight", |b| b.iter(|| flight.evaluate(black_box(t), black_box(&x), &mut dx).map(|d| d.mass)));
     let s = flight.schedule().at(t);
-    let (p, r) = flight.parameters(&s, 15.0);
+    let mut v = flight.parameters(&s, 15.0);
+    let (p, r) = (LauncherParameters::from_flat(&v.p), LauncherRates::from_flat(&v.r));
     let u = LauncherInputs { Fx: 370e3, gD: 9.8, ..Default::default() };
-    let q = SVector::<f64, NQ>::from_column_slice(&x[..NQ]);
-    let w = SVector::<f64, NV>::from_column_slice(&x[NQ..NQ + NV]);
+    let (nq, nv) = (Launcher::NQ, Launcher::NV);
+    let q = SVector::<f64, { Launcher::NQ }>::from_column_slice(&x[..nq]);
+    let w = SVector::<f64, { Launcher::NV }>::from_column_slice(&x[nq..nq + nv]);
     g.bench_function("model", |b| {
         b.iter(|| {
             Launcher::accelerations(black_box(t), black_box(&q), black_box(&w), black_box(&p), &r, black_box(&u))
                 .map(|a| a.1[0])
+        })
+    });
+    // the same through the flight's launcher-model interface (flat values
+    // read into the generated structs, the mass matrix locked, the solve)
+    v.u[flight.shape().loads[0]] = 370e3;
+    v.u[flight.shape().gravity[2]] = 9.8;
+    let (mut rates, mut acc) = (vec![0.0; nq], vec![0.0; nv]);
+    let none = vec![false; nv];
+    g.bench_function("model/equations", |b| {
+        b.iter(|| {
+            flight
+                .model()
+                .equations()
+                .accelerations(black_box(t), &x[..nq], &x[nq..nq + nv], black_box(&v), &none, &mut rates, &mut acc)
+                .map(|_| acc[0])
         })
     });
     g.bench_function("schedule", |b| b.iter(|| flight.schedule().at(black_box(t)).len()));

@@ -31,9 +31,7 @@ pub use eom_runtime::{Compiled, Energy, Method, Model, Options, SimError, System
 pub use eom_runtime::__private;
 
 #[cfg(feature = "interpreter")]
-pub mod interp;
-#[cfg(feature = "interpreter")]
-pub mod state;
+pub use eom_interpreter::{interp, state};
 #[cfg(feature = "interpreter")]
 pub use eom_symbolic as symbolic;
 

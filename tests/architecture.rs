@@ -45,16 +45,25 @@ fn the_fmu_binary_links_the_tape_and_the_runtime_only() {
     }
 }
 
-/// The flight knows nothing of its studies, the engine or the command;
-/// the launcher model it flies is compiled once, below it.
+/// The flight knows nothing of its studies or the command; the launcher
+/// models it flies are compiled once, below it (`eom-launcher`), or
+/// derived from a model file at run time through the interpreter.
 #[test]
 fn the_flight_depends_on_no_study() {
     let deps = run_time_dependencies("eom-flight");
     assert_eq!(
         workspace_crates(&deps),
-        ["eom-launcher", "eom-models", "eom-runtime", "eom-sparse", "eom-tape"],
+        ["eom-interpreter", "eom-launcher", "eom-models", "eom-runtime", "eom-sparse", "eom-symbolic", "eom-tape"],
         "{deps:?}"
     );
+}
+
+/// The interpreter is the engine and the runtime's tape evaluator, nothing
+/// of the flight.
+#[test]
+fn the_interpreter_is_the_engine_and_the_runtime() {
+    let deps = run_time_dependencies("eom-interpreter");
+    assert_eq!(workspace_crates(&deps), ["eom-runtime", "eom-sparse", "eom-symbolic", "eom-tape"], "{deps:?}");
 }
 
 /// The lower floors have no workspace dependencies; the runtime stands on

@@ -20,8 +20,9 @@ use crate::control::{actuator_rate, attitude_error};
 use crate::environment::atmosphere::Air;
 use crate::environment::earth::Earth;
 use crate::guidance::PitchCommand;
+use crate::model::MAX_BENDING;
 use crate::propulsion::{self, Thrust};
-use crate::scenario::{MODEL_BENDING, Scenario};
+use crate::scenario::Scenario;
 use nalgebra::{Quaternion, RealField, UnitQuaternion, Vector3};
 
 /// Everything the loop holds fixed at one evaluation (SI units).
@@ -46,15 +47,15 @@ pub struct Frozen {
     /// Launch azimuth, rad from north toward east.
     pub azimuth: f64,
     /// Mode shapes Φ_b at the thrust point (zero for a rigid case).
-    pub shape_thrust: [f64; MODEL_BENDING],
+    pub shape_thrust: [f64; MAX_BENDING],
     /// Mode slopes Φ′_b at the thrust point, 1/m (zero for a rigid case).
-    pub slope_thrust: [f64; MODEL_BENDING],
+    pub slope_thrust: [f64; MAX_BENDING],
     /// Mode shapes at the centre of pressure (zero for a rigid case).
-    pub shape_cp: [f64; MODEL_BENDING],
+    pub shape_cp: [f64; MAX_BENDING],
     /// Modal stiffness `k_b = M_b ω_b²`, N/m, of each mode treated
     /// quasi-statically ([`bending_in_effect`]); `None` for a dynamic mode
     /// (and every mode of a rigid case).
-    pub static_stiffness: [Option<f64>; MODEL_BENDING],
+    pub static_stiffness: [Option<f64>; MAX_BENDING],
 }
 
 /// The state components the loop depends on.
@@ -68,9 +69,9 @@ pub struct LoopState<T> {
     /// Body rates (p, q, r), rad/s.
     pub omega: Vector3<T>,
     /// Bending coordinates η_y, m.
-    pub eta_y: [T; MODEL_BENDING],
+    pub eta_y: [T; MAX_BENDING],
     /// Bending coordinates η_z, m.
-    pub eta_z: [T; MODEL_BENDING],
+    pub eta_z: [T; MAX_BENDING],
     /// Gimbal angles (δp, δy), rad.
     pub delta: [T; 2],
     /// Integrated attitude errors (pitch, yaw), rad s.
@@ -85,14 +86,14 @@ pub struct LoopOutput<T> {
     /// Moment about the model's origin, N m, body axes.
     pub moment: Vector3<T>,
     /// Modal forces of the lateral forces, N (per bending mode).
-    pub modal_y: [T; MODEL_BENDING],
+    pub modal_y: [T; MAX_BENDING],
     /// Bending coordinates in effect, m: the state's for a dynamic mode,
     /// the static deflection for a quasi-static one ([`bending_in_effect`]).
-    pub eta_y: [T; MODEL_BENDING],
+    pub eta_y: [T; MAX_BENDING],
     /// See `eta_y`.
-    pub eta_z: [T; MODEL_BENDING],
+    pub eta_z: [T; MAX_BENDING],
     /// See `modal_y`.
-    pub modal_z: [T; MODEL_BENDING],
+    pub modal_z: [T; MAX_BENDING],
     /// Axial specific force (thrust and drag over mass), m/s².
     pub axial_acceleration: T,
     /// Air data.
@@ -140,7 +141,7 @@ pub fn closed_loop<T: RealField + Copy>(
     let gimbal = propulsion::Gimbal::new(x.delta[0], x.delta[1]);
     let [eta_y, eta_z] = bending_in_effect(f, x, &gimbal, &f_aero);
     let (mut e_y, mut e_z, mut s_y, mut s_z) = (T::zero(), T::zero(), T::zero(), T::zero());
-    for b in 0..MODEL_BENDING {
+    for b in 0..MAX_BENDING {
         e_y += eta_y[b] * c(f.shape_thrust[b]);
         e_z += eta_z[b] * c(f.shape_thrust[b]);
         s_y += eta_y[b] * c(f.slope_thrust[b]);
@@ -152,8 +153,8 @@ pub fn closed_loop<T: RealField + Copy>(
     let force = f_aero + f_eng + coriolis * c(f.mass);
     let moment = r_cp.cross(&f_aero) + r_e.cross(&f_eng);
     let axial_acceleration = (f_eng.x + f_aero.x) / c(f.mass);
-    let (mut modal_y, mut modal_z) = ([T::zero(); MODEL_BENDING], [T::zero(); MODEL_BENDING]);
-    for b in 0..MODEL_BENDING {
+    let (mut modal_y, mut modal_z) = ([T::zero(); MAX_BENDING], [T::zero(); MAX_BENDING]);
+    for b in 0..MAX_BENDING {
         modal_y[b] = f_eng.y * c(f.shape_thrust[b]) + f_aero.y * c(f.shape_cp[b]);
         modal_z[b] = f_eng.z * c(f.shape_thrust[b]) + f_aero.z * c(f.shape_cp[b]);
     }
@@ -211,17 +212,17 @@ pub fn bending_in_effect<T: RealField + Copy>(
     x: &LoopState<T>,
     gimbal: &propulsion::Gimbal<T>,
     f_aero: &Vector3<T>,
-) -> [[T; MODEL_BENDING]; 2] {
+) -> [[T; MAX_BENDING]; 2] {
     let c = |v: f64| -> T { nalgebra::convert(v) };
     let mut eta = [x.eta_y, x.eta_z];
     if f.static_stiffness.iter().all(Option::is_none) {
         return eta;
     }
     let quasi = |b: usize| f.static_stiffness[b].map(|k| (b, k));
-    let qs = || (0..MODEL_BENDING).filter_map(quasi);
+    let qs = || (0..MAX_BENDING).filter_map(quasi);
     // the dynamic modes' slope, and the engines' force there and at unit slope more
     let mut slope = [T::zero(); 2];
-    for b in (0..MODEL_BENDING).filter(|&b| f.static_stiffness[b].is_none()) {
+    for b in (0..MAX_BENDING).filter(|&b| f.static_stiffness[b].is_none()) {
         for (p, s) in slope.iter_mut().enumerate() {
             *s += eta[p][b] * c(f.slope_thrust[b]);
         }

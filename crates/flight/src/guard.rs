@@ -18,7 +18,7 @@
 //!   collapse), reported by the integrator with its time and state.
 
 use crate::scenario::Scenario;
-use crate::sim::{DELTA_P, Diagnostics};
+use crate::sim::Diagnostics;
 
 /// Lowest altitude, m above the pad's ellipsoid height.
 pub const GROUND: f64 = -1.0;
@@ -71,7 +71,7 @@ impl Guard {
         }
         let max = sc.propulsion.control.max_angle_deg.to_radians();
         for k in 0..2 {
-            let at_limit = x[DELTA_P + k].abs() >= max * (1.0 - 1e-6);
+            let at_limit = x[sc.model.shape().delta_p() + k].abs() >= max * (1.0 - 1e-6);
             match (at_limit, self.saturated_since[k]) {
                 (true, None) => self.saturated_since[k] = Some(t),
                 (true, Some(t0)) if t - t0 > SATURATION_S => {

@@ -2,8 +2,8 @@
 //! per output time, and the CSV file.
 
 use crate::error::{FlyError, io};
-use crate::scenario::{MODEL_BENDING, MODEL_MODES, MODEL_TANKS};
-use crate::sim::{DELTA_P, Diagnostics, E0, ETA_Y, PSI_Z, U, XN};
+use crate::model::Shape;
+use crate::sim::Diagnostics;
 use eom_runtime::attitude::euler_321;
 use eom_runtime::{CsvRecorder, Stats};
 use std::path::{Path, PathBuf};
@@ -13,8 +13,9 @@ use std::path::{Path, PathBuf};
 /// velocity; γ the flight-path angle of the ground-relative velocity above
 /// the local horizontal (the pitch attitude below 0.1 m/s, at lift-off); slosh moments about the system's centre of mass
 /// in body axes (pitch = M_y, yaw = M_z; `crate::slosh` defines the hinge
-/// load, the frozen-liquid reaction and the sloshing part).
-pub fn columns() -> Vec<String> {
+/// load, the frozen-liquid reaction and the sloshing part); then each
+/// pendulum's angles and each bending coordinate of the model `shape`.
+pub fn columns(shape: &Shape) -> Vec<String> {
     let mut c: Vec<String> = [
         "t_s",
         "altitude_m",
@@ -66,14 +67,14 @@ pub fn columns() -> Vec<String> {
     .map(|s| s.to_string())
     .collect();
     for plane in ["psi_z", "psi_y"] {
-        for j in 0..MODEL_TANKS {
-            for k in 0..MODEL_MODES {
+        for j in 0..shape.tanks {
+            for k in 0..shape.modes {
                 c.push(format!("{plane}_{j}_{k}_deg"));
             }
         }
     }
     for plane in ["eta_y", "eta_z"] {
-        for i in 0..MODEL_BENDING {
+        for i in 0..shape.bending {
             c.push(format!("{plane}_{i}_m"));
         }
     }
@@ -87,29 +88,31 @@ pub fn flight_path_angle(v: &nalgebra::Vector3<f64>, theta: f64) -> f64 {
     if v.norm() < 0.1 { theta } else { (-v.z).atan2(v.xy().norm()) }
 }
 
-/// One row of the CSV file (the [`columns`]) at `(t, x)` with `d`.
-pub fn row(t: f64, x: &[f64], d: &Diagnostics) -> Vec<f64> {
+/// One row of the CSV file (the [`columns`]) at `(t, x)` with `d`, for the
+/// model `shape`.
+pub fn row(shape: &Shape, t: f64, x: &[f64], d: &Diagnostics) -> Vec<f64> {
     let deg = f64::to_degrees;
-    let (phi, theta, psi) = euler_321([x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]]);
+    let (e0, xn, u, dp) = (shape.e0, shape.xn, shape.u_state(), shape.delta_p());
+    let (phi, theta, psi) = euler_321([x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]]);
     let v = d.velocity_ned;
     let gamma = flight_path_angle(&v, theta);
     let s = &d.slosh;
     let mut r = vec![
         t,
         d.altitude,
-        x[XN],
-        x[XN + 1],
-        x[XN + 2],
+        x[xn],
+        x[xn + 1],
+        x[xn + 2],
         v.x,
         v.y,
         v.z,
         deg(gamma),
-        x[U],
-        x[U + 1],
-        x[U + 2],
-        x[U + 3],
-        x[U + 4],
-        x[U + 5],
+        x[u],
+        x[u + 1],
+        x[u + 2],
+        x[u + 3],
+        x[u + 4],
+        x[u + 5],
         d.command.rate,
         deg(phi),
         deg(theta),
@@ -124,8 +127,8 @@ pub fn row(t: f64, x: &[f64], d: &Diagnostics) -> Vec<f64> {
         d.wind_body.x,
         d.wind_body.y,
         d.wind_body.z,
-        deg(x[DELTA_P]),
-        deg(x[DELTA_P + 1]),
+        deg(x[dp]),
+        deg(x[dp + 1]),
         deg(d.delta_cmd[0]),
         deg(d.delta_cmd[1]),
         d.thrust.main,
@@ -141,8 +144,8 @@ pub fn row(t: f64, x: &[f64], d: &Diagnostics) -> Vec<f64> {
         s.sloshing_moment.y,
         s.sloshing_moment.z,
     ];
-    r.extend(x[PSI_Z..ETA_Y].iter().map(|v| deg(*v)));
-    r.extend(d.eta.iter().flatten());
+    r.extend(x[shape.psi_z..shape.eta_y].iter().map(|v| deg(*v)));
+    r.extend(d.eta.iter().flat_map(|e| &e[..shape.bending]));
     r
 }
 
@@ -151,7 +154,9 @@ pub fn row(t: f64, x: &[f64], d: &Diagnostics) -> Vec<f64> {
 pub struct CaseRun {
     /// Case name.
     pub name: String,
-    /// Rows, as [`columns`].
+    /// Column names ([`columns`] of the model flown).
+    pub columns: Vec<String>,
+    /// Rows, as `columns`.
     pub rows: Vec<Vec<f64>>,
     /// Integrator counts.
     pub stats: Stats,
@@ -160,7 +165,7 @@ pub struct CaseRun {
 impl CaseRun {
     /// Column `name` over time (empty if there is no such column).
     pub fn column(&self, name: &str) -> Vec<f64> {
-        match columns().iter().position(|c| c == name) {
+        match self.columns.iter().position(|c| c == name) {
             Some(i) => self.rows.iter().map(|r| r[i]).collect(),
             None => Vec::new(),
         }
@@ -170,7 +175,7 @@ impl CaseRun {
 /// Writes a case's CSV file into `dir` (atomically).
 pub fn write_csv(dir: &Path, run: &CaseRun) -> Result<PathBuf, FlyError> {
     let path = dir.join(format!("{}.csv", run.name));
-    let mut rec = CsvRecorder::create(&path, &columns()).map_err(io(&path))?;
+    let mut rec = CsvRecorder::create(&path, &run.columns).map_err(io(&path))?;
     for r in &run.rows {
         rec.row(r).map_err(io(&path))?;
     }

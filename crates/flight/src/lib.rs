@@ -27,6 +27,7 @@ pub mod guard;
 pub mod guidance;
 pub mod history;
 pub mod launcher;
+pub mod model;
 pub mod propulsion;
 pub mod run;
 pub mod scenario;

@@ -6,7 +6,7 @@
 
 use crate::error::FlyError;
 use crate::guidance::{GravityTurn, Programme, Steering, Table};
-use crate::history::{CaseRun, row};
+use crate::history::{CaseRun, columns, row};
 use crate::scenario::{Case, Law, Scenario};
 use crate::sim::{Diagnostics, Flight};
 use crate::slosh::SloshLoads;
@@ -161,9 +161,10 @@ pub fn fly_case(
     progress: &mut dyn FnMut(f64),
 ) -> Result<CaseRun, FlyError> {
     let mut rows = Vec::new();
+    let shape = sc.model.shape();
     let stats = fly_with(sc, case, steering.clone(), Loads::AtOutputs, &mut |t, x, d| {
-        rows.push(row(t, x, d));
+        rows.push(row(shape, t, x, d));
         progress(t);
     })?;
-    Ok(CaseRun { name: case.name.clone(), rows, stats })
+    Ok(CaseRun { name: case.name.clone(), columns: columns(shape), rows, stats })
 }

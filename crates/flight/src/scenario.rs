@@ -7,17 +7,8 @@
 //! range expected ([`ScenarioError`]).
 
 use crate::environment::wind::Wind;
+use crate::model::LauncherModel;
 use serde::{Deserialize, Serialize};
-
-/// Tanks, slosh modes per tank and bending modes per plane of the compiled
-/// launcher model (`models/launcher.eom`), from its generated layout: the
-/// index ranges of its pitch slosh angles `psi_z[j, k]` and bending
-/// coordinates `eta_y[i]`.
-pub const MODEL_TANKS: usize = crate::launcher::Launcher::Q_PSI_Z.dim(0);
-/// See [`MODEL_TANKS`].
-pub const MODEL_MODES: usize = crate::launcher::Launcher::Q_PSI_Z.dim(1);
-/// See [`MODEL_TANKS`].
-pub const MODEL_BENDING: usize = crate::launcher::Launcher::Q_ETA_Y.dim(0);
 
 /// A scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -52,6 +43,11 @@ pub struct Scenario {
     /// know.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dispersions: Option<toml::Value>,
+    /// The launcher model flown (not a key of the file): the compiled one
+    /// whose sizes the scenario's fit ([`Scenario::from_toml_with`]), or a
+    /// model file given to the command (`--model`).
+    #[serde(skip)]
+    pub model: LauncherModel,
 }
 
 /// Integration and output settings.
@@ -128,8 +124,13 @@ pub struct VehicleSpec {
     pub diameter: f64,
     /// Structure, engines, second stage: uniform cylinders.
     pub structure: Vec<CylinderSpec>,
-    /// Propellant tanks (the compiled model has two).
+    /// Propellant tanks: as many as the launcher model's `T`.
     pub tanks: Vec<TankSpec>,
+    /// Slosh modes per tank: the launcher model's `K` (optional; it picks
+    /// among compiled models of the same number of tanks and bending
+    /// modes, and is checked against the model flown).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slosh_modes: Option<usize>,
 }
 
 /// The main engine: fixed, thrust along the body axis.
@@ -487,12 +488,61 @@ impl Scenario {
     /// each, the reading goes on with the key removed (unknown), or given
     /// the built-in scenario's value (missing or mistyped), up to
     /// [`MAX_KEY_ERRORS`]. Values are checked only when every key is right.
+    ///
+    /// Flown with the built-in launcher model, or the compiled model whose
+    /// sizes its tanks, `vehicle.slosh_modes` and bending frequencies fit
+    /// ([`Scenario::pick_model`]).
     pub fn from_toml(text: &str) -> Result<Scenario, Vec<ScenarioError>> {
+        Self::from_toml_with(text, None)
+    }
+
+    /// [`Scenario::from_toml`] flown with `model` when given (a model file's,
+    /// `--model`): checked against its sizes.
+    pub fn from_toml_with(text: &str, model: Option<&LauncherModel>) -> Result<Scenario, Vec<ScenarioError>> {
         let table: toml::Table =
             text.parse().map_err(|e: toml::de::Error| vec![ScenarioError::Syntax(e.to_string())])?;
-        let s: Scenario = read_all(toml::Value::Table(table), &reference(), "")?;
+        let mut s: Scenario = read_all(toml::Value::Table(table), &reference(), "")?;
+        s.model = match model {
+            Some(m) => m.clone(),
+            None => s.pick_model(),
+        };
         s.check()?;
         Ok(s)
+    }
+
+    /// The compiled launcher model for this scenario's sizes: the built-in
+    /// one if they fit it, else the compiled layout of as many tanks and
+    /// bending modes (and `vehicle.slosh_modes`, when given), else the
+    /// built-in one (which [`Scenario::check`] then refuses, naming both
+    /// sizes).
+    pub fn pick_model(&self) -> LauncherModel {
+        let (t, b) = (self.vehicle.tanks.len(), self.bending.frequencies_hz.len());
+        let fits =
+            |s: &(usize, usize, usize)| s.0 == t && s.2 == b && self.vehicle.slosh_modes.is_none_or(|k| k == s.1);
+        let builtin = LauncherModel::builtin();
+        let sh = builtin.shape();
+        if fits(&(sh.tanks, sh.modes, sh.bending)) {
+            return builtin;
+        }
+        LauncherModel::compiled_sizes()
+            .iter()
+            .find(|s| fits(s))
+            .and_then(|&(t, k, b)| LauncherModel::compiled(t, k, b))
+            .unwrap_or(builtin)
+    }
+
+    /// The sizes the scenario must have for its model, as the refusal
+    /// names them: the model's origin and the other compiled sizes, and
+    /// `--model` for any other.
+    fn model_hint(&self) -> String {
+        let sizes: Vec<String> =
+            LauncherModel::compiled_sizes().iter().map(|(t, k, b)| format!("{t} × {k} × {b}")).collect();
+        format!(
+            "the launcher model {} ({}, tanks × slosh modes × bending modes); compiled: {}; any other: --model FILE.eom",
+            self.model.shape().name,
+            self.model.origin,
+            sizes.join(", ")
+        )
     }
 
     /// Checks every value (see the field documentation for the ranges).
@@ -533,12 +583,18 @@ impl Scenario {
                 c.fail(k("length"), format!("to end within vehicle.length = {}", v.length), s.start + s.length);
             }
         }
-        if v.tanks.len() != MODEL_TANKS {
+        let shape = self.model.shape();
+        if v.tanks.len() != shape.tanks {
             c.fail(
                 "vehicle.tanks",
-                format!("{MODEL_TANKS} tanks (the compiled launcher model; edit models/launcher.eom for more)"),
+                format!("{} tanks, as {}", shape.tanks, self.model_hint()),
                 format!("{} tanks", v.tanks.len()),
             );
+        }
+        if let Some(k) = v.slosh_modes
+            && k != shape.modes
+        {
+            c.fail("vehicle.slosh_modes", format!("{} slosh modes a tank, as {}", shape.modes, self.model_hint()), k);
         }
         for (j, t) in v.tanks.iter().enumerate() {
             let k = |f: &str| format!("vehicle.tanks[{j}].{f}");
@@ -584,10 +640,10 @@ impl Scenario {
         c.non_negative("aerodynamics.normal_slope", a.normal_slope);
         c.within("aerodynamics.center_of_pressure", a.center_of_pressure, 0.0, v.length);
         let b = &self.bending;
-        if b.frequencies_hz.len() != MODEL_BENDING {
+        if b.frequencies_hz.len() != shape.bending {
             c.fail(
                 "bending.frequencies_hz",
-                format!("{MODEL_BENDING} frequencies (the compiled launcher model)"),
+                format!("{} frequencies, as {}", shape.bending, self.model_hint()),
                 format!("{} values", b.frequencies_hz.len()),
             );
         }
@@ -683,8 +739,12 @@ impl Scenario {
                 );
             }
             for (n, &b) in case.quasi_static_modes.iter().enumerate() {
-                if b >= MODEL_BENDING {
-                    c.fail(format!("{key}[{n}]"), format!("a mode index below {MODEL_BENDING}"), b);
+                if b >= shape.bending {
+                    c.fail(
+                        format!("{key}[{n}]"),
+                        format!("a mode index below {} (the model's bending modes)", shape.bending),
+                        b,
+                    );
                 } else if case.quasi_static_modes[..n].contains(&b) {
                     c.fail(format!("{key}[{n}]"), "a mode not named before", b);
                 }

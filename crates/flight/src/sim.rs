@@ -50,70 +50,20 @@ use crate::environment::atmosphere::{Air, us76};
 use crate::environment::earth::Earth;
 use crate::environment::wind::Wind;
 use crate::guidance::{PitchCommand, Steering};
-use crate::launcher::{Launcher, LauncherInputs, LauncherParameters, LauncherRates};
+use crate::model::{LauncherModel, MAX_BENDING, Shape, Values};
 use crate::propulsion::{self, Thrust};
-use crate::scenario::{Case, MODEL_BENDING, MODEL_MODES, MODEL_TANKS, Scenario};
+use crate::scenario::{Case, Scenario};
 use crate::slosh::{self, Bob, BodyMotion, Rates, SloshLoads};
 use crate::vehicle::beam::Mode;
 use crate::vehicle::schedule::{Rated, Schedule, q};
-use eom_runtime::{Energy, EvalError, Model, System};
-use nalgebra::{Quaternion, SMatrix, SVector, UnitQuaternion, Vector3};
+use eom_runtime::{Energy, EvalError, System};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-/// Coordinates of the launcher model (its generated layout).
-pub const NQ: usize = Launcher::NQ;
-/// Velocities of the launcher model.
-pub const NV: usize = Launcher::NV;
-/// Whole flight state: model state, the two gimbal angles and the two
-/// integrated attitude errors.
-pub const NX: usize = NQ + NV + 4;
-/// Index of the position's north component `xn` in the state (east `yn`
-/// and down `zn` follow).
-pub const XN: usize = Launcher::Q_XN.offset;
-/// Index of the attitude quaternion's scalar part `e0` in the state
-/// (`e1`, `e2`, `e3` follow).
-pub const E0: usize = Launcher::Q_E0.offset;
-/// Index of the first velocity (u) in the state.
-pub const U: usize = NQ + Launcher::W_U.offset;
-/// Index of the first pitch slosh angle ψ_z[0,0] in the state.
-pub const PSI_Z: usize = Launcher::Q_PSI_Z.offset;
-/// Index of the first yaw slosh angle ψ_y[0,0].
-pub const PSI_Y: usize = Launcher::Q_PSI_Y.offset;
-/// Index of the first bending coordinate η_y[0].
-pub const ETA_Y: usize = Launcher::Q_ETA_Y.offset;
-/// Index of the first bending coordinate η_z[0].
-pub const ETA_Z: usize = Launcher::Q_ETA_Z.offset;
-/// The velocity (index into `w`) of coordinate `c`, one of the slosh and
-/// bending coordinates (index `PSI_Z` on): they keep their ordinary
-/// velocities, in coordinate order, after the quasi-velocities.
-pub const fn velocity_of(c: usize) -> usize {
-    Launcher::W_PSI_Z.offset + (c - PSI_Z)
-}
-
-/// The coordinate of velocity `v` (index into `w`), from `W_PSI_Z` on:
-/// the inverse of [`velocity_of`].
-pub const fn coordinate_of(v: usize) -> usize {
-    PSI_Z + (v - Launcher::W_PSI_Z.offset)
-}
-
-// The position's and the quaternion's components are adjacent, and the
-// ordinary velocities follow their coordinates' order, so that
-// `velocity_of` holds for every slosh and bending coordinate.
-const _: () = {
-    assert!(Launcher::Q_YN.offset == XN + 1 && Launcher::Q_ZN.offset == XN + 2);
-    assert!(Launcher::Q_E1.offset == E0 + 1 && Launcher::Q_E2.offset == E0 + 2 && Launcher::Q_E3.offset == E0 + 3);
-    assert!(Launcher::W_V.offset == Launcher::W_U.offset + 1 && Launcher::W_R.offset == Launcher::W_U.offset + 5);
-    let (q, w) = (Launcher::Q_PSI_Z.offset, Launcher::W_PSI_Z.offset);
-    assert!(Launcher::Q_PSI_Y.offset - q == Launcher::W_PSI_Y.offset - w);
-    assert!(Launcher::Q_ETA_Y.offset - q == Launcher::W_ETA_Y.offset - w);
-    assert!(Launcher::Q_ETA_Z.offset - q == Launcher::W_ETA_Z.offset - w);
-    assert!(Launcher::Q_ETA_Z.offset + Launcher::Q_ETA_Z.len() == NQ);
-    assert!(Launcher::W_ETA_Z.offset + Launcher::W_ETA_Z.len() == NV);
-};
-
-/// Index of the pitch gimbal angle in the state.
-pub const DELTA_P: usize = NQ + NV;
-/// Index of the integrated pitch attitude error in the state.
-pub const INTEGRAL: usize = DELTA_P + 2;
+/// The flight state's layout, from the launcher model's ([`Shape`]):
+/// the model's coordinates `q` (`nq`) and velocities `w` (`nv`), then the
+/// pitch and yaw gimbal angles ([`Shape::delta_p`]) and the integrated
+/// pitch and yaw attitude errors ([`Shape::integral`]); `nx` in all.
+pub use crate::model::Shape as StateLayout;
 
 /// Everything one evaluation computes besides the state rates.
 #[derive(Clone, Debug, Default)]
@@ -151,7 +101,8 @@ pub struct Diagnostics {
     /// The bending coordinates in effect, m (per unit mode shape), y then
     /// z plane: the state's for a dynamic mode, the static deflection for a
     /// quasi-static one.
-    pub eta: [[f64; MODEL_BENDING]; 2],
+    /// Modes past the model's `B` are zero.
+    pub eta: [[f64; MAX_BENDING]; 2],
 }
 
 /// The bending modes' shapes at the pendulums' hinges, from one node of the
@@ -176,26 +127,8 @@ fn hinge_shapes(modes: &[Mode], hinges: &[usize], node: &[Rated]) -> Vec<Rated> 
     out
 }
 
-/// The most quantities a schedule node of the model's vehicle holds: the
-/// vehicle's five, each tank's two, each pendulum's three and, in elastic
-/// cases, its hinge's shape in each bending mode ([`hinge_shapes`]).
-const SCHEDULE_WIDTH: usize =
-    q::TANKS + 2 * MODEL_TANKS + 3 * MODEL_TANKS * MODEL_MODES + MODEL_TANKS * MODEL_MODES * MODEL_BENDING;
-
-/// The schedule at one time, on the stack (the evaluation allocates
-/// nothing): the first `len` of `buf` ([`Schedule::width`]).
-#[derive(Clone, Copy)]
-struct Row {
-    buf: [Rated; SCHEDULE_WIDTH],
-    len: usize,
-}
-
-impl std::ops::Deref for Row {
-    type Target = [Rated];
-    fn deref(&self) -> &[Rated] {
-        &self.buf[..self.len]
-    }
-}
+/// The schedule at one time ([`Schedule::width`] quantities).
+type Row = Vec<Rated>;
 
 /// What the equations and the loads take from [`Flight::looped`]: the
 /// schedule at `t`, the loop's output and gravity (m/s², NED).
@@ -213,13 +146,14 @@ struct Looped {
 /// of computing them again.
 struct Memo {
     t: f64,
-    x: [f64; NX],
-    kept: Option<(Looped, LauncherParameters)>,
+    x: Vec<f64>,
+    kept: Option<(Looped, Values)>,
 }
 
 /// The flight of one case, as a first-order system.
 pub struct Flight {
     case: Case,
+    model: LauncherModel,
     schedule: Schedule,
     earth: Earth,
     wind: Wind,
@@ -229,10 +163,10 @@ pub struct Flight {
     hinge_shapes: Option<usize>,
     /// Mode shapes and slopes at the thrust point and the shapes at the
     /// centre of pressure (fixed points of the structure): [`Frozen`]'s.
-    fixed_point_shapes: [[f64; MODEL_BENDING]; 3],
+    fixed_point_shapes: [[f64; MAX_BENDING]; 3],
     sc: Scenario,
-    locked: [bool; NV],
-    quasi_static: [bool; MODEL_BENDING],
+    locked: Vec<bool>,
+    quasi_static: [bool; MAX_BENDING],
     azimuth: f64,
     /// Kept by every evaluation once [`Flight::remember_evaluations`] asks.
     memo: Option<std::cell::RefCell<Box<Memo>>>,
@@ -243,38 +177,34 @@ impl Flight {
     pub fn new(sc: &Scenario, case: &Case, steering: Steering) -> Result<Flight, String> {
         let vehicle = crate::vehicle::mass_model(sc).map_err(|e| e.to_string())?;
         let mut schedule = Schedule::new(&vehicle, sc.flight.duration).map_err(|e| e.to_string())?;
-        let mut locked = [false; NV];
-        let slosh = velocity_of(PSI_Z)..velocity_of(ETA_Y);
-        let quasi_static: [bool; MODEL_BENDING] =
-            std::array::from_fn(|b| case.elasticity && case.quasi_static_modes.contains(&b));
-        for (i, l) in locked.iter_mut().enumerate() {
-            *l = if slosh.contains(&i) {
-                !case.slosh
-            } else {
-                i >= slosh.end && (!case.elasticity || quasi_static[(i - slosh.end) % MODEL_BENDING])
-            };
-        }
-        let wind = if case.wind { sc.wind.clone() } else { Wind::default() };
-        let modes: Vec<Mode> = (0..MODEL_BENDING).map(|i| Mode::free_free(i, sc.vehicle.length)).collect();
-        let hinges: Vec<usize> = (0..MODEL_TANKS)
-            .flat_map(|j| (0..MODEL_MODES).map(move |k| (j, k)))
-            .map(|(j, k)| schedule.slosh(j, k))
+        let model = sc.model.clone();
+        let sh = model.shape();
+        let nb = sh.bending;
+        let slosh = sh.velocity_of(sh.psi_z)..sh.velocity_of(sh.eta_y);
+        let quasi_static: [bool; MAX_BENDING] =
+            std::array::from_fn(|b| b < nb && case.elasticity && case.quasi_static_modes.contains(&b));
+        let locked = (0..sh.nv)
+            .map(|i| {
+                if slosh.contains(&i) {
+                    !case.slosh
+                } else {
+                    i >= slosh.end && (!case.elasticity || quasi_static[(i - slosh.end) % nb.max(1)])
+                }
+            })
             .collect();
-        let hinge_shapes = case.elasticity.then(|| schedule.append(|node| hinge_shapes(&modes, &hinges, node)));
-        if schedule.width() > SCHEDULE_WIDTH {
-            return Err(format!(
-                "the vehicle's schedule has {} quantities, the model's at most {SCHEDULE_WIDTH}",
-                schedule.width()
-            ));
-        }
+        let wind = if case.wind { sc.wind.clone() } else { Wind::default() };
+        let modes: Vec<Mode> = (0..nb).map(|i| Mode::free_free(i, sc.vehicle.length)).collect();
+        let hinges: Vec<usize> =
+            (0..sh.tanks).flat_map(|j| (0..sh.modes).map(move |k| (j, k))).map(|(j, k)| schedule.slosh(j, k)).collect();
+        let hinge_shapes =
+            (case.elasticity && nb > 0).then(|| schedule.append(|node| hinge_shapes(&modes, &hinges, node)));
         let (x_e, x_cp) = (sc.propulsion.position, sc.aerodynamics.center_of_pressure);
-        let fixed_point_shapes = [
-            std::array::from_fn(|b| modes[b].shape(x_e)),
-            std::array::from_fn(|b| modes[b].slope(x_e)),
-            std::array::from_fn(|b| modes[b].shape(x_cp)),
-        ];
+        let at =
+            |f: &dyn Fn(&Mode) -> f64| -> [f64; MAX_BENDING] { std::array::from_fn(|b| modes.get(b).map_or(0.0, f)) };
+        let fixed_point_shapes = [at(&|m| m.shape(x_e)), at(&|m| m.slope(x_e)), at(&|m| m.shape(x_cp))];
         Ok(Flight {
             case: case.clone(),
+            model,
             schedule,
             earth: Earth::at(sc.site.latitude_deg.to_radians()),
             wind,
@@ -296,8 +226,18 @@ impl Flight {
 
     /// The velocities held at zero (locked pendulums and bending modes), in
     /// the model's velocity order.
-    pub fn locked(&self) -> &[bool; NV] {
+    pub fn locked(&self) -> &[bool] {
         &self.locked
+    }
+
+    /// The launcher model flown.
+    pub fn model(&self) -> &LauncherModel {
+        &self.model
+    }
+
+    /// The flight state's layout (the model's sizes and offsets).
+    pub fn shape(&self) -> &Shape {
+        self.model.shape()
     }
 
     /// The scenario flown.
@@ -314,9 +254,10 @@ impl Flight {
     /// toward the azimuth, at rest, pendulums hanging, no deformation, gimbal
     /// centred.
     pub fn initial_state(&self) -> Vec<f64> {
-        let mut x = vec![0.0; NX];
+        let sh = self.shape();
+        let mut x = vec![0.0; sh.nx()];
         let e = UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2, self.azimuth);
-        x[E0..E0 + 4].copy_from_slice(&[e.w, e.i, e.j, e.k]);
+        x[sh.e0..sh.e0 + 4].copy_from_slice(&[e.w, e.i, e.j, e.k]);
         x
     }
 
@@ -338,29 +279,28 @@ impl Flight {
         let mut d = Diagnostics::default();
         let looped = self.looped(t, x, &mut d)?;
         let Looped { s, lp, g_ned } = &looped;
-        let u = Self::inputs(lp, g_ned);
-        // model parameters and rates
-        let (p, r) = self.parameters(s, d.axial_acceleration.max(1.0));
-        let (qv, wv) = Self::model_state_with(x, lp);
-        let mut dyn_ = Launcher::dynamics(t, &qv, &wv, &p, &r, &u);
-        // locked in place: a copy of M in `solve` was a tenth of the
-        // evaluation's memory traffic
-        self.lock(&mut dyn_.mass, &mut dyn_.forces);
-        let acc = Launcher::solve_mass(&dyn_.mass, &dyn_.forces)?;
-        dx[..NQ].copy_from_slice(dyn_.rates.as_slice());
-        dx[NQ..NQ + NV].copy_from_slice(acc.as_slice());
-        dx[DELTA_P..DELTA_P + 2].copy_from_slice(&lp.delta_rate);
-        dx[INTEGRAL..INTEGRAL + 2].copy_from_slice(&lp.integral_rate);
+        let sh = self.shape();
+        let (nq, nv) = (sh.nq, sh.nv);
+        // model parameters, rates and inputs
+        let mut v = self.parameters(s, d.axial_acceleration.max(1.0));
+        self.inputs_into(lp, g_ned, &mut v.u);
+        let (qv, wv) = self.model_state_with(x, lp);
+        let (rates, rest) = dx.split_at_mut(nq);
+        self.model.equations().accelerations(t, &qv, &wv, &v, &self.locked, rates, &mut rest[..nv])?;
+        let (dp, di) = (sh.delta_p(), sh.integral());
+        dx[dp..dp + 2].copy_from_slice(&lp.delta_rate);
+        dx[di..di + 2].copy_from_slice(&lp.integral_rate);
         if slosh_loads {
-            d.slosh = self.loads(x, acc.as_slice(), s, lp, &p, g_ned);
+            d.slosh = self.loads(x, &dx[nq..nq + nv], s, lp, &v, g_ned);
         }
         if let Some(memo) = &self.memo
-            && x.len() == NX
+            && x.len() == sh.nx()
         {
             let mut m = memo.borrow_mut();
             m.t = t;
-            m.x.copy_from_slice(x);
-            m.kept = Some((looped, p));
+            m.x.clear();
+            m.x.extend_from_slice(x);
+            m.kept = Some((looped, v));
         }
         Ok(d)
     }
@@ -368,7 +308,7 @@ impl Flight {
     /// From now on every evaluation keeps what [`Flight::loads_at`] needs
     /// ([`Memo`]): for loads at the integrator's steps.
     pub fn remember_evaluations(&mut self) {
-        let m = Memo { t: f64::NAN, x: [0.0; NX], kept: None };
+        let m = Memo { t: f64::NAN, x: Vec::new(), kept: None };
         self.memo = Some(std::cell::RefCell::new(Box::new(m)));
     }
 
@@ -396,7 +336,8 @@ impl Flight {
         if dx.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state derivative".into() });
         }
-        let acc = &dx[NQ..NQ + NV];
+        let sh = self.shape();
+        let acc = &dx[sh.nq..sh.nq + sh.nv];
         if let Some(memo) = &self.memo {
             let m = memo.borrow();
             // the last evaluation was at this point (to rounding)
@@ -409,7 +350,7 @@ impl Flight {
         }
         let mut d = Diagnostics::default();
         let Looped { s, lp, g_ned } = self.looped(t, x, &mut d)?;
-        let (p, _) = self.parameters(&s, d.axial_acceleration.max(1.0));
+        let p = self.parameters(&s, d.axial_acceleration.max(1.0));
         Ok(self.loads(x, acc, &s, &lp, &p, &g_ned))
     }
 
@@ -423,11 +364,11 @@ impl Flight {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state".into() });
         }
-        let mut s = Row { buf: [Rated::default(); SCHEDULE_WIDTH], len: self.schedule.width() };
-        self.schedule.at_into(t, &mut s.buf[..s.len]);
+        let mut s: Row = vec![Rated::default(); self.schedule.width()];
+        self.schedule.at_into(t, &mut s);
         d.mass = s[q::TOTAL].value;
         let (frozen, g_ned) = self.frozen(t, x, &s);
-        let lp = closed_loop(&self.sc, &frozen, &Self::loop_state(x), None);
+        let lp = closed_loop(&self.sc, &frozen, &self.loop_state(x), None);
         if lp.eta_y.iter().chain(&lp.eta_z).any(|v| !v.is_finite()) {
             return Err(EvalError::Callback(
                 "quasi-static bending: static divergence (the follower thrust's loop gain reached 1)".into(),
@@ -459,12 +400,14 @@ impl Flight {
         acc: &[f64],
         s: &[Rated],
         lp: &LoopOutput<f64>,
-        p: &LauncherParameters,
+        p: &Values,
         g_ned: &Vector3<f64>,
     ) -> SloshLoads {
-        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]));
-        let v_body = Vector3::new(x[U], x[U + 1], x[U + 2]);
-        let om = Vector3::new(x[U + 3], x[U + 4], x[U + 5]);
+        let sh = self.shape();
+        let (e0, u, nq, nb) = (sh.e0, sh.u_state(), sh.nq, sh.bending);
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]));
+        let v_body = Vector3::new(x[u], x[u + 1], x[u + 2]);
+        let om = Vector3::new(x[u + 3], x[u + 4], x[u + 5]);
         let body = BodyMotion {
             velocity: v_body,
             omega: om,
@@ -473,28 +416,30 @@ impl Flight {
             gravity: att.inverse_transform_vector(g_ned),
         };
         let rated = |v: Rated| Rates { value: v.value, rate: v.rate, rate2: v.rate2 };
-        let bobs = (0..MODEL_TANKS).flat_map(|j| (0..MODEL_MODES).map(move |k| (j, k))).map(|(j, k)| {
+        let bobs = (0..sh.tanks).flat_map(|j| (0..sh.modes).map(move |k| (j, k))).map(|(j, k)| {
             let i = self.schedule.slosh(j, k);
-            let (iz, iy) = (PSI_Z + j * MODEL_MODES + k, PSI_Y + j * MODEL_MODES + k);
-            let angle = |c: usize| Rates { value: x[c], rate: x[NQ + velocity_of(c)], rate2: acc[velocity_of(c)] };
+            let n_bob = sh.bob(j, k);
+            let (iz, iy) = (sh.psi_z + n_bob, sh.psi_y + n_bob);
+            let angle =
+                |c: usize| Rates { value: x[c], rate: x[nq + sh.velocity_of(c)], rate2: acc[sh.velocity_of(c)] };
             // the hinge's elastic displacement Σ Φ η, rate and acceleration
             // (a quasi-static mode's rate and acceleration are zero)
             let elastic = [0, 1, 2].map(|n| {
-                let of = |first: usize, eta: &[f64; MODEL_BENDING], phi: &[f64; MODEL_BENDING]| -> f64 {
-                    (0..MODEL_BENDING)
+                let of = |first: usize, eta: &[f64; MAX_BENDING], phi: usize| -> f64 {
+                    (0..nb)
                         .map(|b| {
                             let c = first + b;
-                            phi[b] * [eta[b], x[NQ + velocity_of(c)], acc[velocity_of(c)]][n]
+                            p.p[phi + n_bob * nb + b] * [eta[b], x[nq + sh.velocity_of(c)], acc[sh.velocity_of(c)]][n]
                         })
                         .sum()
                 };
-                Vector3::new(0.0, of(ETA_Y, &lp.eta_y, &p.Phy[j][k]), of(ETA_Z, &lp.eta_z, &p.Phz[j][k]))
+                Vector3::new(0.0, of(sh.eta_y, &lp.eta_y, sh.shapes[0]), of(sh.eta_z, &lp.eta_z, sh.shapes[1]))
             });
             Bob {
                 mass: s[i].value,
                 length: rated(s[i + 1]),
                 hinge: rated(s[i + 2]),
-                damping: p.cs[j][k],
+                damping: p.p[sh.cs + n_bob],
                 psi_z: angle(iz),
                 psi_y: angle(iy),
                 elastic,
@@ -506,7 +451,9 @@ impl Flight {
     /// What the loop holds fixed at `(t, x)` ([`Frozen`]), and gravity,
     /// m/s², NED. `s` is the schedule at `t`.
     pub fn frozen(&self, t: f64, x: &[f64], s: &[Rated]) -> (Frozen, Vector3<f64>) {
-        let (altitude, g_ned) = self.earth.altitude_and_gravity(&Vector3::new(x[XN], x[XN + 1], x[XN + 2]));
+        let sh = self.shape();
+        let (xn, e0, u) = (sh.xn, sh.e0, sh.u_state());
+        let (altitude, g_ned) = self.earth.altitude_and_gravity(&Vector3::new(x[xn], x[xn + 1], x[xn + 2]));
         let air = us76(altitude);
         let wind_ned = self.wind.at(altitude);
         let x_cm = s[q::CM].value;
@@ -520,79 +467,94 @@ impl Flight {
             thrust: propulsion::thrust(pr, air.pressure),
             command: PitchCommand::default(),
             azimuth: self.azimuth,
-            shape_thrust: [0.0; MODEL_BENDING],
-            slope_thrust: [0.0; MODEL_BENDING],
-            shape_cp: [0.0; MODEL_BENDING],
-            static_stiffness: [None; MODEL_BENDING],
+            shape_thrust: [0.0; MAX_BENDING],
+            slope_thrust: [0.0; MAX_BENDING],
+            shape_cp: [0.0; MAX_BENDING],
+            static_stiffness: [None; MAX_BENDING],
             altitude,
         };
         if self.case.elasticity {
             [f.shape_thrust, f.slope_thrust, f.shape_cp] = self.fixed_point_shapes;
-            for b in 0..MODEL_BENDING {
+            for b in 0..sh.bending {
                 if self.quasi_static[b] {
                     let (mass, omega) = self.modal_mass_and_frequency(s, b);
                     f.static_stiffness[b] = Some(mass * omega * omega);
                 }
             }
         }
-        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]));
-        let v_air_ned = att.transform_vector(&Vector3::new(x[U], x[U + 1], x[U + 2])) - wind_ned;
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]));
+        let v_air_ned = att.transform_vector(&Vector3::new(x[u], x[u + 1], x[u + 2])) - wind_ned;
         f.command = self.steering.command(t, &v_air_ned, g_ned.norm(), self.azimuth);
         (f, g_ned)
     }
 
-    /// The loop's part of the flight state `x`.
-    pub fn loop_state(x: &[f64]) -> LoopState<f64> {
+    /// The loop's part of the flight state `x` (bending modes past the
+    /// model's `B` zero).
+    pub fn loop_state(&self, x: &[f64]) -> LoopState<f64> {
+        let sh = self.shape();
+        let (e0, u, dp, di) = (sh.e0, sh.u_state(), sh.delta_p(), sh.integral());
+        let eta = |first: usize| std::array::from_fn(|b| if b < sh.bending { x[first + b] } else { 0.0 });
         LoopState {
-            attitude: Quaternion::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]),
-            velocity: Vector3::new(x[U], x[U + 1], x[U + 2]),
-            omega: Vector3::new(x[U + 3], x[U + 4], x[U + 5]),
-            eta_y: std::array::from_fn(|b| x[ETA_Y + b]),
-            eta_z: std::array::from_fn(|b| x[ETA_Z + b]),
-            delta: [x[DELTA_P], x[DELTA_P + 1]],
-            integral: [x[INTEGRAL], x[INTEGRAL + 1]],
+            attitude: Quaternion::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]),
+            velocity: Vector3::new(x[u], x[u + 1], x[u + 2]),
+            omega: Vector3::new(x[u + 3], x[u + 4], x[u + 5]),
+            eta_y: eta(sh.eta_y),
+            eta_z: eta(sh.eta_z),
+            delta: [x[dp], x[dp + 1]],
+            integral: [x[di], x[di + 1]],
         }
     }
 
-    /// The model's inputs from the loop's output and gravity `g_ned`.
-    pub fn inputs(lp: &LoopOutput<f64>, g_ned: &Vector3<f64>) -> LauncherInputs {
-        LauncherInputs {
-            Fx: lp.force.x,
-            Fy: lp.force.y,
-            Fz: lp.force.z,
-            Mx: lp.moment.x,
-            My: lp.moment.y,
-            Mz: lp.moment.z,
-            gN: g_ned.x,
-            gE: g_ned.y,
-            gD: g_ned.z,
-            Qy: lp.modal_y,
-            Qz: lp.modal_z,
+    /// The model's inputs (flat, the model's order) from the loop's output
+    /// `lp` and gravity `g_ned` (m/s², NED).
+    pub fn inputs(&self, lp: &LoopOutput<f64>, g_ned: &Vector3<f64>) -> Vec<f64> {
+        let mut u = vec![0.0; self.shape().input_names.len()];
+        self.inputs_into(lp, g_ned, &mut u);
+        u
+    }
+
+    /// [`Flight::inputs`] into `u`.
+    fn inputs_into(&self, lp: &LoopOutput<f64>, g_ned: &Vector3<f64>, u: &mut [f64]) {
+        let sh = self.shape();
+        let loads = [lp.force.x, lp.force.y, lp.force.z, lp.moment.x, lp.moment.y, lp.moment.z];
+        for (&i, v) in sh.loads.iter().zip(loads) {
+            u[i] = v;
+        }
+        for (&i, v) in sh.gravity.iter().zip([g_ned.x, g_ned.y, g_ned.z]) {
+            u[i] = v;
+        }
+        for b in 0..sh.bending {
+            u[sh.modal_forces[0] + b] = lp.modal_y[b];
+            u[sh.modal_forces[1] + b] = lp.modal_z[b];
         }
     }
 
     /// The launcher model's coordinates and velocities from the flight
     /// state; the model sees the unit quaternion (the state's drifts slowly
     /// between renormalizations, see `project`).
-    pub fn model_state(x: &[f64]) -> (SVector<f64, NQ>, SVector<f64, NV>) {
-        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]));
-        let mut qv = SVector::<f64, NQ>::from_column_slice(&x[..NQ]);
-        qv.fixed_rows_mut::<4>(3).copy_from_slice(&[att.w, att.i, att.j, att.k]);
-        (qv, SVector::<f64, NV>::from_column_slice(&x[NQ..NQ + NV]))
+    pub fn model_state(&self, x: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let sh = self.shape();
+        let e0 = sh.e0;
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]));
+        let mut qv = x[..sh.nq].to_vec();
+        qv[e0..e0 + 4].copy_from_slice(&[att.w, att.i, att.j, att.k]);
+        (qv, x[sh.nq..sh.nq + sh.nv].to_vec())
     }
 
     /// [`Flight::model_state`] with the bending coordinates in effect in
     /// the loop's output `lp` (the quasi-static modes' deflection).
-    fn model_state_with(x: &[f64], lp: &LoopOutput<f64>) -> (SVector<f64, NQ>, SVector<f64, NV>) {
-        let (mut qv, wv) = Self::model_state(x);
-        qv.fixed_rows_mut::<MODEL_BENDING>(ETA_Y).copy_from_slice(&lp.eta_y);
-        qv.fixed_rows_mut::<MODEL_BENDING>(ETA_Z).copy_from_slice(&lp.eta_z);
+    fn model_state_with(&self, x: &[f64], lp: &LoopOutput<f64>) -> (Vec<f64>, Vec<f64>) {
+        let sh = self.shape();
+        let (mut qv, wv) = self.model_state(x);
+        let nb = sh.bending;
+        qv[sh.eta_y..sh.eta_y + nb].copy_from_slice(&lp.eta_y[..nb]);
+        qv[sh.eta_z..sh.eta_z + nb].copy_from_slice(&lp.eta_z[..nb]);
         (qv, wv)
     }
 
     /// The bending modes treated quasi-statically (by mode index).
-    pub fn quasi_static(&self) -> &[bool; MODEL_BENDING] {
-        &self.quasi_static
+    pub fn quasi_static(&self) -> &[bool] {
+        &self.quasi_static[..self.shape().bending]
     }
 
     /// Generalized mass, kg, and frequency, rad/s, of bending mode `b` with
@@ -602,50 +564,51 @@ impl Flight {
         (s[q::TOTAL].value, 2.0 * std::f64::consts::PI * self.sc.bending.frequencies_hz[b])
     }
 
-    /// The model's parameters and rates from the schedule, with the slosh
-    /// damping `c = 2 ζ ms L² ω`, `ω = √(a/L)` at axial specific force `a`.
-    pub fn parameters(&self, s: &[Rated], axial: f64) -> (LauncherParameters, LauncherRates) {
+    /// The model's parameters and rates from the schedule (inputs zero),
+    /// with the slosh damping `c = 2 ζ ms L² ω`, `ω = √(a/L)` at axial
+    /// specific force `a`.
+    pub fn parameters(&self, s: &[Rated], axial: f64) -> Values {
         let sc = &self.sc;
-        let mut p = LauncherParameters {
-            m: s[q::RIGID].value,
-            Ixx: s[q::IXX].value,
-            Iyy: s[q::IYY].value,
-            Izz: s[q::IYY].value,
-            ..Default::default()
+        let sh = self.shape();
+        let mut v = Values::zeros(sh);
+        let put = |v: &mut Values, r: &crate::model::contract::Rated, n: usize, x: Rated| {
+            v.p[r.value + n] = x.value;
+            let at = r.rate + n * r.rates;
+            v.r[at] = x.rate;
+            if r.rates > 1 {
+                v.r[at + 1] = x.rate2;
+            }
         };
-        let mut r = LauncherRates {
-            m: s[q::RIGID].rate,
-            Ixx: s[q::IXX].rate,
-            Iyy: s[q::IYY].rate,
-            Izz: s[q::IYY].rate,
-            ..Default::default()
-        };
-        for j in 0..MODEL_TANKS {
-            for k in 0..MODEL_MODES {
+        for (r, i) in sh.rigid.iter().zip([q::RIGID, q::IXX, q::IYY, q::IYY]) {
+            put(&mut v, r, 0, s[i]);
+        }
+        let nb = sh.bending;
+        for j in 0..sh.tanks {
+            for k in 0..sh.modes {
                 let i = self.schedule.slosh(j, k);
-                let (ms, l, x0) = (s[i], s[i + 1], s[i + 2]);
-                p.ms[j][k] = ms.value;
-                p.L[j][k] = l.value;
-                p.x0[j][k] = x0.value;
-                r.ms[j][k] = [ms.rate, ms.rate2];
-                r.L[j][k] = [l.rate, l.rate2];
-                r.x0[j][k] = [x0.rate, x0.rate2];
+                let n = sh.bob(j, k);
+                let (ms, l) = (s[i], s[i + 1]);
+                for (r, x) in sh.pendulum.iter().zip([s[i], s[i + 1], s[i + 2]]) {
+                    put(&mut v, r, n, x);
+                }
                 let omega = (axial / l.value).sqrt();
-                p.cs[j][k] = 2.0 * sc.vehicle.tanks[j].damping_ratio * ms.value * l.value * l.value * omega;
+                v.p[sh.cs + n] = 2.0 * sc.vehicle.tanks[j].damping_ratio * ms.value * l.value * l.value * omega;
                 if let Some(first) = self.hinge_shapes {
-                    for b in 0..MODEL_BENDING {
-                        let phi = s[first + (j * MODEL_MODES + k) * MODEL_BENDING + b].value;
-                        p.Phy[j][k][b] = phi;
-                        p.Phz[j][k][b] = phi;
+                    for b in 0..nb {
+                        let phi = s[first + n * nb + b].value;
+                        v.p[sh.shapes[0] + n * nb + b] = phi;
+                        v.p[sh.shapes[1] + n * nb + b] = phi;
                     }
                 }
             }
         }
-        for b in 0..sc.bending.frequencies_hz.len() {
-            (p.Mb[b], p.wb[b]) = self.modal_mass_and_frequency(s, b);
-            p.zb[b] = sc.bending.damping_ratio;
+        for b in 0..nb {
+            let (mass, omega) = self.modal_mass_and_frequency(s, b);
+            v.p[sh.modal[0] + b] = mass;
+            v.p[sh.modal[1] + b] = omega;
+            v.p[sh.modal[2] + b] = sc.bending.damping_ratio;
         }
-        (p, r)
+        v
     }
 
     /// Every symbol value of the launcher model at `(t, x)` of this flight,
@@ -658,90 +621,38 @@ impl Flight {
     pub fn model_values(&self, t: f64, x: &[f64]) -> Vec<(String, f64)> {
         let s = self.schedule.at(t);
         let (frozen, g_ned) = self.frozen(t, x, &s);
-        let lp = closed_loop(&self.sc, &frozen, &Self::loop_state(x), None);
-        let (p, r) = self.parameters(&s, lp.axial_acceleration.max(1.0));
-        let u = Self::inputs(&lp, &g_ned);
-        let (qv, wv) = Self::model_state_with(x, &lp);
-        let mut out = Vec::new();
-        let to_value = |v: serde_json::Result<serde_json::Value>| v.unwrap_or(serde_json::Value::Null);
-        let params = to_value(serde_json::to_value(&p));
-        flatten_named(&params, &mut out);
-        let rates = to_value(serde_json::to_value(&r));
-        if let (serde_json::Value::Object(rm), serde_json::Value::Object(pm)) = (&rates, &params) {
-            for (name, v) in rm {
-                let depth = |mut v: &serde_json::Value| {
-                    let mut d = 0;
-                    while let serde_json::Value::Array(a) = v {
-                        d += 1;
-                        v = &a[0];
-                    }
-                    d
-                };
-                let orders = depth(v) > pm.get(name).map(depth).unwrap_or(0);
-                let mut flat = Vec::new();
-                flatten(v, &mut Vec::new(), &mut flat);
-                for (idx, val) in flat {
-                    let (elem, order) =
-                        if orders { (&idx[..idx.len() - 1], idx[idx.len() - 1] + 1) } else { (&idx[..], 1) };
-                    let mut n = element(name, elem);
-                    for _ in 0..order {
-                        n = format!("der({n})");
-                    }
-                    out.push((n, val));
-                }
-            }
-        }
-        flatten_named(&to_value(serde_json::to_value(&u)), &mut out);
-        for (i, name) in Launcher::COORDINATES.iter().enumerate() {
-            out.push((name.to_string(), qv[i]));
-        }
-        for (i, name) in Launcher::VELOCITIES.iter().enumerate() {
-            let n = if Launcher::COORDINATES.contains(name) { format!("der({name})") } else { name.to_string() };
-            out.push((n, wv[i]));
-        }
-        out
-    }
-
-    /// `M a = f` with the locked velocities held at zero acceleration: their
-    /// rows and columns are replaced by those of the identity and their
-    /// forces by zero, so that the free accelerations solve `M_ff a_f = f_f`
-    /// exactly (the constrained motion), with the model's generated factorization.
-    pub fn solve(&self, m: &SMatrix<f64, NV, NV>, f: &SVector<f64, NV>) -> Result<SVector<f64, NV>, EvalError> {
-        let (mut m, mut f) = (*m, *f);
-        self.lock(&mut m, &mut f);
-        Launcher::solve_mass(&m, &f)
-    }
-
-    /// Holds the locked velocities ([`Flight::locked`]) in `M a = f`, in
-    /// place: their rows and columns of `M` zeroed, a unit pivot, no force,
-    /// so their accelerations are zero.
-    pub fn lock(&self, m: &mut SMatrix<f64, NV, NV>, f: &mut SVector<f64, NV>) {
-        for (i, &l) in self.locked.iter().enumerate() {
-            if l {
-                m.row_mut(i).fill(0.0);
-                m.column_mut(i).fill(0.0);
-                m[(i, i)] = 1.0;
-                f[i] = 0.0;
-            }
-        }
+        let lp = closed_loop(&self.sc, &frozen, &self.loop_state(x), None);
+        let mut v = self.parameters(&s, lp.axial_acceleration.max(1.0));
+        self.inputs_into(&lp, &g_ned, &mut v.u);
+        let (qv, wv) = self.model_state_with(x, &lp);
+        let sh = self.shape();
+        let named = |names: &[String], values: &[f64]| -> Vec<(String, f64)> {
+            names.iter().cloned().zip(values.iter().copied()).collect()
+        };
+        [
+            named(&sh.parameter_names, &v.p),
+            named(&sh.rate_names, &v.r),
+            named(&sh.input_names, &v.u),
+            named(&sh.coordinates, &qv),
+            named(&sh.velocities, &wv),
+        ]
+        .concat()
     }
 }
 
 impl System for Flight {
     fn nq(&self) -> usize {
-        NQ + 4
+        self.shape().nq + 4
     }
     fn nv(&self) -> usize {
-        NV
+        self.shape().nv
     }
     fn state_names(&self) -> Vec<String> {
-        let vel = Launcher::VELOCITIES
+        let sh = self.shape();
+        sh.coordinates
             .iter()
-            .map(|v| if Launcher::COORDINATES.contains(v) { format!("der({v})") } else { v.to_string() });
-        Launcher::COORDINATES
-            .iter()
-            .map(|s| s.to_string())
-            .chain(vel)
+            .chain(&sh.velocities)
+            .cloned()
             .chain(["delta_p", "delta_y", "integral_pitch_error", "integral_yaw_error"].map(String::from))
             .collect()
     }
@@ -756,56 +667,23 @@ impl System for Flight {
     /// quaternion anyway; a projection restarts the integrator, which loses
     /// its step-size history), and keeps locked coordinates at zero.
     fn project(&self, x: &mut [f64]) -> bool {
-        let groups = Launcher::NORM_GROUPS;
-        let mut changed = eom_runtime::groups_drifted(x, groups) && eom_runtime::normalize_groups(x, groups);
+        let sh = self.shape();
+        let groups: Vec<&[usize]> = sh.norm_groups.iter().map(Vec::as_slice).collect();
+        let mut changed = eom_runtime::groups_drifted(x, &groups) && eom_runtime::normalize_groups(x, &groups);
         for (i, l) in self.locked.iter().enumerate() {
             if *l {
                 // a locked velocity and its coordinate stay at zero
-                if x[NQ + i] != 0.0 {
-                    x[NQ + i] = 0.0;
+                if x[sh.nq + i] != 0.0 {
+                    x[sh.nq + i] = 0.0;
                     changed = true;
                 }
-                let coord = coordinate_of(i);
-                if i >= 6 && x[coord] != 0.0 {
+                let coord = sh.coordinate_of(i);
+                if i >= sh.w_psi_z && x[coord] != 0.0 {
                     x[coord] = 0.0;
                     changed = true;
                 }
             }
         }
         changed
-    }
-}
-
-/// `name[i,j]` (or `name` without indices).
-fn element(name: &str, idx: &[usize]) -> String {
-    if idx.is_empty() {
-        name.to_string()
-    } else {
-        format!("{name}[{}]", idx.iter().map(usize::to_string).collect::<Vec<_>>().join(","))
-    }
-}
-
-/// The numbers of a nested JSON array with their index paths.
-fn flatten(v: &serde_json::Value, at: &mut Vec<usize>, out: &mut Vec<(Vec<usize>, f64)>) {
-    match v {
-        serde_json::Value::Array(a) => {
-            for (i, e) in a.iter().enumerate() {
-                at.push(i);
-                flatten(e, at, out);
-                at.pop();
-            }
-        }
-        other => out.push((at.clone(), other.as_f64().unwrap_or(f64::NAN))),
-    }
-}
-
-/// The elements of a struct serialized as a JSON object of (nested) arrays.
-fn flatten_named(v: &serde_json::Value, out: &mut Vec<(String, f64)>) {
-    if let serde_json::Value::Object(m) = v {
-        for (k, e) in m {
-            let mut flat = Vec::new();
-            flatten(e, &mut Vec::new(), &mut flat);
-            out.extend(flat.into_iter().map(|(idx, val)| (element(k, &idx), val)));
-        }
     }
 }

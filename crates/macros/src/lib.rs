@@ -6,7 +6,7 @@
 
 use eom_symbolic::emit::Options;
 use eom_symbolic::error::{Errors, Loc};
-use eom_symbolic::expand::{Failure, expand_text, expand_tokens};
+use eom_symbolic::expand::{Failure, expand_text_sized, expand_tokens};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 
@@ -15,6 +15,7 @@ use quote::quote;
 /// ```ignore
 /// eom::model!(file = "models/cart_pole.eom");   // relative to CARGO_MANIFEST_DIR, else to this file's folder
 /// eom::model!(file = "models/cart_pole.eom", linearize);   // also the Jacobians
+/// eom::model!(file = "models/launcher.eom", sizes(j = 3, k = 2));   // index ranges resized
 /// eom::model! { model Pendulum { parameters { m, l, g } coordinates { th } ... } }
 /// eom::model! { #[linearize] model Pendulum { ... } }
 /// ```
@@ -24,6 +25,10 @@ use quote::quote;
 /// generated. Jacobians of more than `eom_symbolic::emit::jacobians::TAPE_OPS`
 /// operations (the launcher's) are not compiled: the generated function
 /// evaluates their tape, which the macro writes as a string constant.
+///
+/// `sizes(j = 3, ...)` (file form) compiles the model with index `j`
+/// ranging over 3 values from its declared first one: one model file at
+/// several sizes, each call in a module of its own.
 #[proc_macro]
 pub fn model(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     expand(input.into()).into()
@@ -32,6 +37,7 @@ pub fn model(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 struct FileArg {
     path: syn::LitStr,
     opts: Options,
+    sizes: Vec<(String, usize)>,
 }
 
 impl syn::parse::Parse for FileArg {
@@ -43,6 +49,7 @@ impl syn::parse::Parse for FileArg {
         input.parse::<syn::Token![=]>()?;
         let path: syn::LitStr = input.parse()?;
         let mut opts = Options::default();
+        let mut sizes = Vec::new();
         while !input.is_empty() {
             input
                 .parse::<syn::Token![,]>()
@@ -53,11 +60,27 @@ impl syn::parse::Parse for FileArg {
             let opt: syn::Ident = input.parse()?;
             if opt == "linearize" {
                 opts.linearize = true;
+            } else if opt == "sizes" {
+                let inner;
+                syn::parenthesized!(inner in input);
+                let list = inner.parse_terminated(
+                    |p: syn::parse::ParseStream<'_>| {
+                        let name: syn::Ident = p.parse()?;
+                        p.parse::<syn::Token![=]>()?;
+                        let n: syn::LitInt = p.parse()?;
+                        Ok((name.to_string(), n.base10_parse::<usize>()?))
+                    },
+                    syn::Token![,],
+                )?;
+                sizes.extend(list);
             } else {
-                return Err(syn::Error::new(opt.span(), format!("unknown option `{opt}`: expected `linearize`")));
+                return Err(syn::Error::new(
+                    opt.span(),
+                    format!("unknown option `{opt}`: expected `linearize` or `sizes(index = n, ...)`"),
+                ));
             }
         }
-        Ok(FileArg { path, opts })
+        Ok(FileArg { path, opts, sizes })
     }
 }
 
@@ -89,7 +112,7 @@ fn is_file_form(input: &TokenStream) -> bool {
 fn expand(input: TokenStream) -> TokenStream {
     if is_file_form(&input) {
         match syn::parse2::<FileArg>(input) {
-            Ok(arg) => expand_file(&arg.path, arg.opts),
+            Ok(arg) => expand_file(&arg.path, &arg.sizes, arg.opts),
             Err(e) => e.to_compile_error(),
         }
     } else {
@@ -111,7 +134,7 @@ fn expand(input: TokenStream) -> TokenStream {
 /// The model file `rel`: relative to the invoking crate's directory
 /// (`CARGO_MANIFEST_DIR`) or, if it is not there, to the directory of the
 /// source file that invokes the macro (as `include_str!` resolves).
-fn expand_file(lit: &syn::LitStr, opts: Options) -> TokenStream {
+fn expand_file(lit: &syn::LitStr, sizes: &[(String, usize)], opts: Options) -> TokenStream {
     let rel = lit.value();
     let base = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into());
     let in_crate = std::path::Path::new(&base).join(&rel);
@@ -140,7 +163,7 @@ fn expand_file(lit: &syn::LitStr, opts: Options) -> TokenStream {
     let track = quote!(
         const _: &[u8] = ::core::include_bytes!(#abs);
     );
-    match expand_text(&src, opts) {
+    match expand_text_sized(&src, sizes, opts) {
         Ok(ts) => quote!(#track #ts),
         Err(Failure { errors, stub }) => {
             let ce = to_syn(&errors, Some(&rel), lit.span()).to_compile_error();

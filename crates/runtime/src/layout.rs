@@ -18,6 +18,10 @@ pub struct Family {
     pub dims: &'static [usize],
     /// Lower bound of each index range (index values run `low..low + dim`).
     pub lows: &'static [i64],
+    /// For a time-varying parameter family, the number of rates the model
+    /// reads (`ms(t, 2)`: 2, the first and second); 0 for a constant
+    /// parameter and for every other kind of family.
+    pub rates: usize,
 }
 
 impl Family {
@@ -95,6 +99,47 @@ impl Layout {
     pub fn input(&self, name: &str) -> Option<&'static Family> {
         self.inputs.iter().find(|f| f.name == name)
     }
+
+    /// Where the rates of parameter family `name` start in the flat list of
+    /// rates ([`Flat`] of a model's `Rates`): the time-varying families in
+    /// declaration order, each element's rates together, first rate first.
+    /// `None` for a family that is not a time-varying parameter.
+    pub fn rate_offset(&self, name: &str) -> Option<usize> {
+        let mut at = 0;
+        for f in self.parameters {
+            if f.name == name {
+                return (f.rates > 0).then_some(at);
+            }
+            at += f.len() * f.rates;
+        }
+        None
+    }
+
+    /// Length of the flat list of rates.
+    pub fn rate_count(&self) -> usize {
+        self.parameters.iter().map(|f| f.len() * f.rates).sum()
+    }
+
+    /// Length of the flat list of parameter values.
+    pub fn parameter_count(&self) -> usize {
+        self.parameters.iter().map(Family::len).sum()
+    }
+
+    /// Length of the flat list of inputs.
+    pub fn input_count(&self) -> usize {
+        self.inputs.iter().map(Family::len).sum()
+    }
+}
+
+/// A generated data struct (a model's `Parameters`, `Rates` or `Inputs`)
+/// read from the flat list of its elements: fields in declaration order,
+/// each family's elements row-major, a time-varying parameter's rates
+/// innermost (the order of [`Layout`]'s offsets).
+pub trait Flat: Sized {
+    /// Number of elements.
+    const LEN: usize;
+    /// The struct of `v[..LEN]`. Panics if `v` is shorter than `LEN`.
+    fn from_flat(v: &[f64]) -> Self;
 }
 
 #[cfg(test)]
@@ -104,7 +149,7 @@ mod tests {
     /// Row-major positions by hand for a 2 × 3 family at offset 7.
     #[test]
     fn a_family_indexes_row_major() {
-        let f = Family { name: "psi_z", offset: 7, dims: &[2, 3], lows: &[0, 0] };
+        let f = Family { name: "psi_z", offset: 7, dims: &[2, 3], lows: &[0, 0], rates: 0 };
         assert_eq!(f.len(), 6);
         assert_eq!(f.index(&[0, 0]), Some(7));
         assert_eq!(f.index(&[0, 2]), Some(9));
@@ -112,7 +157,7 @@ mod tests {
         assert_eq!(f.index(&[1, 2]), Some(12));
         assert_eq!(f.index(&[2, 0]), None);
         assert_eq!(f.index(&[0]), None);
-        let s = Family { name: "xn", offset: 0, dims: &[], lows: &[] };
+        let s = Family { name: "xn", offset: 0, dims: &[], lows: &[], rates: 0 };
         assert_eq!((s.len(), s.index(&[]), s.dim(0)), (1, Some(0), 1));
     }
 }

@@ -37,6 +37,7 @@ pub mod temporaries;
 pub use elimination::Elimination;
 pub use error::{EvalError, SimError, SimErrorKind};
 pub use integrate::{Method, Options, Stats, integrate, integrate_with_steps, same_point};
+pub use layout::Flat;
 pub use linsolve::{Cholesky, solve_spd};
 pub use model::{
     Compiled, DRIFT, Dynamics, Energy, JacobianTerms, Model, SINGULARITY_MARGIN, accelerations_planned, groups_drifted,
@@ -50,7 +51,7 @@ pub use tape_model::{TapeLayout, TapeModel, TapeSystem};
 /// `eom` facade); not part of the public API.
 #[doc(hidden)]
 pub mod __private {
-    pub use crate::layout::{Family as LayoutFamily, Layout};
+    pub use crate::layout::{Family as LayoutFamily, Flat, Layout};
     pub use crate::{
         Cholesky, Dynamics, Elimination, Energy, EvalError, JacobianTerms, Model, accelerations_planned,
         kinematic_check, solve_planned,

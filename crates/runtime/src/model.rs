@@ -3,6 +3,7 @@
 use crate::elimination::Elimination;
 pub use crate::energy::Energy;
 use crate::error::EvalError;
+use crate::layout::Flat;
 use crate::linsolve::solve_spd;
 use crate::system::System;
 use nalgebra::{SMatrix, SVector};
@@ -91,11 +92,11 @@ pub struct JacobianTerms<const NQ: usize, const NV: usize, const N: usize, const
 /// as in the model file.
 pub trait Model<const NQ: usize, const NV: usize> {
     /// Parameter values.
-    type Parameters: Clone + Default + Serialize + DeserializeOwned;
+    type Parameters: Clone + Default + Serialize + DeserializeOwned + Flat;
     /// Rates of the time-varying parameters (first rate first).
-    type Rates: Clone + Default + Serialize + DeserializeOwned;
+    type Rates: Clone + Default + Serialize + DeserializeOwned + Flat;
     /// Inputs.
-    type Inputs: Clone + Default + Serialize + DeserializeOwned;
+    type Inputs: Clone + Default + Serialize + DeserializeOwned + Flat;
     /// The model's name.
     const NAME: &'static str;
     /// Coordinate names, in state order.

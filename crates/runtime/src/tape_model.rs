@@ -83,7 +83,6 @@ pub struct TapeModel {
     /// Where the tape reads time and state.
     pub layout: TapeLayout,
     program: Program,
-    work: RefCell<Vec<f64>>,
 }
 
 impl TapeModel {
@@ -102,7 +101,7 @@ impl TapeModel {
                 layout.nv()
             ));
         }
-        Ok(TapeModel { layout, program: tape.program(), work: RefCell::new(Vec::new()) })
+        Ok(TapeModel { layout, program: tape.program() })
     }
 
     /// Number of coordinates.
@@ -155,7 +154,10 @@ impl TapeModel {
 
     /// Evaluates the tape at `syms` and hands the split values to `f`.
     pub fn with_values<R>(&self, syms: &[f64], f: impl FnOnce(Values<'_>) -> R) -> R {
-        let out = self.program.eval(syms, &mut self.work.borrow_mut());
+        // a work vector a call (not one kept in the model, which would make
+        // it unusable from several threads at once): its allocation is
+        // ~1 % of a launcher evaluation's time
+        let out = self.program.eval(syms, &mut Vec::new());
         f(split_outputs(&out, self.nq(), self.nv()))
     }
 

@@ -95,9 +95,15 @@ fn range(panel: &Panel) -> ((f64, f64), (f64, f64)) {
         let (a, b) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
         // a scatter's markers at the extremes (a discrete draw's first and
         // last option) would be cut in half by the frame: pad as y is padded
-        if panel.series.iter().any(|s| s.shade.is_some()) && a.is_finite() && b.is_finite() {
+        if !(a.is_finite() && b.is_finite()) {
+            // no data: an empty frame (an axis over an empty range has no
+            // ticks to find, which plotters searches for without end)
+            (0.0, 1.0)
+        } else if panel.series.iter().any(|s| s.shade.is_some()) {
             let pad = ((b - a) * 0.04).max(1e-12 + 1e-9 * a.abs().max(b.abs()));
             (a - pad, b + pad)
+        } else if a == b {
+            (a - 0.5, b + 0.5)
         } else {
             (a, b)
         }
@@ -410,7 +416,7 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
             let mut higher = Vec::new();
             for (j, tank) in sc.vehicle.tanks.iter().enumerate() {
                 let base = w.column(&format!("{plane}_{j}_0_deg"));
-                for k in 1..eom_flight::scenario::MODEL_MODES {
+                for k in 1..sc.model.shape().modes {
                     let y = w.column(&format!("{plane}_{j}_{k}_deg")).iter().zip(&base).map(|(a, b)| a - b).collect();
                     higher.push(Series {
                         label: format!("{}, mode {} − mode 1", tank.name, k + 1),
@@ -419,6 +425,10 @@ pub fn all(dir: &Path, sc: &Scenario, runs: &[CaseRun], s: &Summary) -> Result<(
                         shade: None,
                     });
                 }
+            }
+            if higher.is_empty() {
+                // one slosh mode a tank: no higher modes to show
+                continue;
             }
             panels.push(panel(
                 format!("slosh angle {sym}, higher modes minus the first, case {}", w.name),
@@ -557,5 +567,19 @@ mod tests {
         // a history starts and ends at the frame
         let ((x0, x1), _) = range(&panel(false, &x));
         assert_eq!((x0, x1), (0.0, 3.0));
+    }
+
+    /// A panel without data (a model of one slosh mode a tank has no
+    /// higher modes) is drawn as an empty frame: its range was (∞, −∞),
+    /// over which plotters searched for ticks without end.
+    #[test]
+    fn a_panel_without_data_draws_an_empty_frame() {
+        let empty = Panel { series: Vec::new(), ..panel(false, &[]) };
+        assert_eq!(range(&empty).0, (0.0, 1.0));
+        let dir = std::env::temp_dir().join(format!("eom-empty-panel-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+        figure(&dir, "empty", &[empty]).unwrap_or_else(|e| panic!("{e}"));
+        assert!(dir.join("empty.png").is_file() && dir.join("empty.svg").is_file());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

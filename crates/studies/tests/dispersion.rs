@@ -263,7 +263,7 @@ distribution = "choice"
 options = [1.0, 2.0]
 weights = [1.0]
 "#;
-    let errs = eom_studies::dispersion::spec::read_scenario(&bad).err().unwrap_or_else(|| panic!("accepted"));
+    let errs = eom_studies::dispersion::spec::read_scenario(&bad, None).err().unwrap_or_else(|| panic!("accepted"));
     let text: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
     let has = |key: &str, what: &str| {
         assert!(

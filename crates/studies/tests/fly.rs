@@ -6,9 +6,19 @@ use eom_flight::PAPER_SCENARIO;
 use eom_flight::environment::earth::Earth;
 use eom_flight::guidance::Steering;
 use eom_flight::history::{CaseRun, columns, write_csv};
+use eom_flight::launcher::Launcher;
 use eom_flight::run::{fly_case, steering};
 use eom_flight::scenario::Scenario;
-use eom_flight::sim::{ETA_Y, ETA_Z, Flight, NQ, U};
+use eom_flight::sim::Flight;
+
+// The built-in model's flight-state layout, from its generated layout
+// (`stability.rs` holds these equal to the flight's own).
+const NQ: usize = Launcher::NQ;
+const U: usize = NQ + Launcher::W_U.offset;
+const ETA_Y: usize = Launcher::Q_ETA_Y.offset;
+const ETA_Z: usize = Launcher::Q_ETA_Z.offset;
+const PSI_Y: usize = Launcher::Q_PSI_Y.offset;
+const DELTA_P: usize = NQ + Launcher::NV;
 use eom_flight::vehicle::mass_model as vehicle_of;
 use eom_runtime::System;
 use eom_studies::fly::summary::case_summary;
@@ -292,7 +302,10 @@ fn the_same_scenario_gives_the_same_csv_bit_for_bit() {
     let pb = write_csv(&dir.join("b"), &again).unwrap_or_else(|e| panic!("{e}"));
     let (ba, bb) = (std::fs::read(pa).unwrap_or_default(), std::fs::read(pb).unwrap_or_default());
     assert!(!ba.is_empty() && ba == bb);
-    assert_eq!(String::from_utf8_lossy(&ba).lines().next().map(|l| l.split(',').count()), Some(columns().len()));
+    assert_eq!(
+        String::from_utf8_lossy(&ba).lines().next().map(|l| l.split(',').count()),
+        Some(columns(eom_flight::model::LauncherModel::builtin().shape()).len())
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -325,7 +338,7 @@ fn a_quasi_static_mode_holds_the_static_deflection_of_its_loads() {
     xd[ETA_Z + 1] = eta[1];
     let s = dynamic.schedule().at(t);
     let (frozen, _) = dynamic.frozen(t, &xd, &s);
-    let lp = eom_flight::closed_loop::closed_loop(&sc, &frozen, &Flight::loop_state(&xd), None);
+    let lp = eom_flight::closed_loop::closed_loop(&sc, &frozen, &dynamic.loop_state(&xd), None);
     let omega = 2.0 * std::f64::consts::PI * sc.bending.frequencies_hz[1];
     let k = d.mass * omega * omega;
     for (plane, q) in [lp.modal_y[1], lp.modal_z[1]].into_iter().enumerate() {
@@ -385,8 +398,10 @@ fn tabulated_hinge_shapes_are_the_shapes_at_the_hinges() {
     // for φ at the interpolated station; up to 5e-4 in the last seconds,
     // where the emptying tanks' first hinges accelerate to 1.3 m/s, against
     // 8e-4 at the interpolated station.)
-    use eom_flight::scenario::{MODEL_BENDING, MODEL_MODES, MODEL_TANKS};
     use eom_flight::vehicle::beam::Mode;
+    const MODEL_TANKS: usize = Launcher::Q_PSI_Z.dim(0);
+    const MODEL_MODES: usize = Launcher::Q_PSI_Z.dim(1);
+    const MODEL_BENDING: usize = Launcher::Q_ETA_Y.dim(0);
     use eom_flight::vehicle::schedule::STEP;
     let sc = scenario();
     let case = sc.cases.iter().find(|c| c.elasticity).unwrap_or_else(|| panic!("no elastic case"));
@@ -407,7 +422,8 @@ fn tabulated_hinge_shapes_are_the_shapes_at_the_hinges() {
         out
     };
     let tabulated = |t: f64| -> Vec<f64> {
-        let (p, _) = flight.parameters(&flight.schedule().at(t), 10.0);
+        let v = flight.parameters(&flight.schedule().at(t), 10.0);
+        let p = <eom_flight::launcher::LauncherParameters as eom_runtime::Flat>::from_flat(&v.p);
         let mut out = Vec::new();
         for j in 0..MODEL_TANKS {
             for k in 0..MODEL_MODES {
@@ -460,7 +476,7 @@ fn loads_from_the_integrators_derivative_are_the_evaluations() {
     // a pendulum's angular acceleration 1 rad/s² larger: the sloshing
     // moment changes (the pendulum's m l² ψ̈ and m l ψ̈ terms)
     let mut other = dx.clone();
-    other[NQ + eom_flight::sim::PSI_Y - 1] += 1.0;
+    other[NQ + PSI_Y - 1] += 1.0;
     let moved = f.loads_at(t, &x, &other).unwrap_or_else(|e| panic!("{e}"));
     assert!((moved.sloshing_moment - d.slosh.sloshing_moment).norm() > 1.0, "{moved:?} vs {:?}", d.slosh);
     other[NQ] = f64::NAN;
@@ -491,7 +507,7 @@ fn a_flight_that_keeps_its_last_evaluation_gives_the_same_loads() {
     // the gimbal 2° over and the pitch rate 0.05 rad/s up: another loop
     // output (engine force, axial acceleration, so the pendulums' damping)
     let mut y = x.clone();
-    y[eom_flight::sim::DELTA_P] += 2f64.to_radians();
+    y[DELTA_P] += 2f64.to_radians();
     y[NQ + 4] += 0.05;
     let mut dy = vec![0.0; y.len()];
     fresh.rhs(t, &y, &mut dy).unwrap_or_else(|e| panic!("{e}"));

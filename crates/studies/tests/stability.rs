@@ -7,9 +7,39 @@
 
 use eom_flight::PAPER_SCENARIO;
 use eom_flight::guidance::Steering;
+use eom_flight::launcher::Launcher;
 use eom_flight::run::steering;
-use eom_flight::scenario::{Case, MODEL_MODES, Scenario};
-use eom_flight::sim::{DELTA_P, ETA_Y, ETA_Z, Flight, INTEGRAL, NQ, NX, PSI_Y, PSI_Z, U};
+use eom_flight::scenario::{Case, Scenario};
+use eom_flight::sim::Flight;
+
+// The built-in model's flight-state layout, from its generated layout (a
+// test below holds them equal to the flight's).
+const NQ: usize = Launcher::NQ;
+const NX: usize = Launcher::NQ + Launcher::NV + 4;
+const U: usize = NQ + Launcher::W_U.offset;
+const PSI_Z: usize = Launcher::Q_PSI_Z.offset;
+const PSI_Y: usize = Launcher::Q_PSI_Y.offset;
+const ETA_Y: usize = Launcher::Q_ETA_Y.offset;
+const ETA_Z: usize = Launcher::Q_ETA_Z.offset;
+const DELTA_P: usize = NQ + Launcher::NV;
+const INTEGRAL: usize = DELTA_P + 2;
+const MODEL_MODES: usize = Launcher::Q_PSI_Z.dim(1);
+
+#[test]
+fn the_tests_layout_is_the_flights() {
+    let sh = eom_flight::model::LauncherModel::builtin().shape().clone();
+    assert_eq!(
+        (sh.nx(), sh.u_state(), sh.psi_z, sh.psi_y, sh.eta_y, sh.eta_z, sh.delta_p(), sh.integral(), sh.modes),
+        (NX, U, PSI_Z, PSI_Y, ETA_Y, ETA_Z, DELTA_P, INTEGRAL, MODEL_MODES)
+    );
+}
+
+/// The model's mass matrix at `(t, x)` of `f` with values `v`, no velocity
+/// locked.
+fn model_mass(f: &Flight, t: f64, x: &[f64], v: &eom_flight::model::Values) -> nalgebra::DMatrix<f64> {
+    let (qv, wv) = f.model_state(x);
+    f.model().equations().mass(t, &qv, &wv, v, &vec![false; wv.len()])
+}
 use eom_runtime::{EvalError, Method, Options, System, integrate};
 use eom_studies::stability::linearize::linearize;
 use eom_studies::stability::modes::plane_modes;
@@ -255,15 +285,10 @@ fn uncoupled_slosh_frequency_is_that_of_the_pendulum_in_the_axial_acceleration()
         let s = f.schedule().at(t0);
         let lin = linearize(&f, t0, &x0).unwrap_or_else(|e| panic!("{e}"));
         // the un-solved stiffness: G = M · ∂der(w)/∂x (all velocities free)
-        let (qv, wv) = Flight::model_state(&x0);
-        let (p, r) = f.parameters(&s, d.axial_acceleration);
+        let mut v = f.parameters(&s, d.axial_acceleration);
         let (fr, gr) = f.frozen(t0, &x0, &s);
-        let u_in = Flight::inputs(
-            &eom_flight::closed_loop::closed_loop(&scenario(), &fr, &Flight::loop_state(&x0), None),
-            &gr,
-        );
-        use eom_runtime::Model;
-        let mass = eom_flight::launcher::Launcher::dynamics(t0, &qv, &wv, &p, &r, &u_in).mass;
+        v.u = f.inputs(&eom_flight::closed_loop::closed_loop(&scenario(), &fr, &f.loop_state(&x0), None), &gr);
+        let mass = model_mass(&f, t0, &x0, &v);
         for j in 0..2 {
             for k in 0..MODEL_MODES {
                 let c = PSI_Z + j * MODEL_MODES + k; // coordinate ψ_z[j,k]; its velocity is c − 1
@@ -312,16 +337,15 @@ fn open_loop_rigid_root_matches_the_short_period_closed_form() {
     let mut dx = vec![0.0; NX];
     let d = f.evaluate(t0, &x0, &mut dx).unwrap_or_else(|e| panic!("{e}"));
     let s = f.schedule().at(t0);
-    let (qv, wv) = Flight::model_state(&x0);
-    let (p, r) = f.parameters(&s, d.axial_acceleration);
+    let mut v = f.parameters(&s, d.axial_acceleration);
     let u_in = {
         let (fr, g) = f.frozen(t0, &x0, &s);
-        Flight::inputs(&eom_flight::closed_loop::closed_loop(&sc, &fr, &Flight::loop_state(&x0), None), &g)
+        f.inputs(&eom_flight::closed_loop::closed_loop(&sc, &fr, &f.loop_state(&x0), None), &g)
     };
-    use eom_runtime::Model;
-    let dy = eom_flight::launcher::Launcher::dynamics(t0, &qv, &wv, &p, &r, &u_in);
+    v.u = u_in.clone();
+    let mass = model_mass(&f, t0, &x0, &v);
     // the rigid body's entries with every pendulum locked at ψ = 0
-    let (m, iy) = (dy.mass[(2, 2)], dy.mass[(4, 4)]);
+    let (m, iy) = (mass[(2, 2)], mass[(4, 4)]);
     let a = &sc.aerodynamics;
     let x_cg = s[eom_flight::vehicle::schedule::q::CM].value;
     let u = x0[U];
@@ -343,8 +367,9 @@ fn open_loop_rigid_root_matches_the_short_period_closed_form() {
     let l_e = sc.propulsion.position - x_cg;
     let iy_at = |t: f64| {
         let s = f.schedule().at(t);
-        let (p, r) = f.parameters(&s, d.axial_acceleration);
-        eom_flight::launcher::Launcher::dynamics(t, &qv, &wv, &p, &r, &u_in).mass[(4, 4)]
+        let mut v = f.parameters(&s, d.axial_acceleration);
+        v.u = u_in.clone();
+        model_mass(&f, t, &x0, &v)[(4, 4)]
     };
     let iy_rate = (iy_at(t0 + 0.5) - iy_at(t0 - 0.5)) / 1.0;
     let m_q = -iy_rate / iy;

@@ -28,7 +28,15 @@ pub fn expand_tokens(ts: TokenStream, opts: Options) -> Result<TokenStream, Fail
 
 /// Expands a model file's text.
 pub fn expand_text(src: &str, opts: Options) -> Result<TokenStream, Failure> {
-    let ast = crate::syntax::parse::parse_text(src).map_err(|errors| Failure { errors, stub: TokenStream::new() })?;
+    expand_text_sized(src, &[], opts)
+}
+
+/// Expands a model file's text with new sizes for its index ranges
+/// ([`crate::syntax::resize::resize`]; the macro's `sizes(j = 3, ...)`).
+pub fn expand_text_sized(src: &str, sizes: &[(String, usize)], opts: Options) -> Result<TokenStream, Failure> {
+    let mut ast =
+        crate::syntax::parse::parse_text(src).map_err(|errors| Failure { errors, stub: TokenStream::new() })?;
+    crate::syntax::resize::resize(&mut ast, sizes).map_err(|errors| Failure { errors, stub: TokenStream::new() })?;
     expand_ast(&ast, opts)
 }
 
@@ -79,10 +87,21 @@ pub(crate) fn stub(ast: &ast::Model) -> TokenStream {
     let pr = quote!(::eom::__private);
     let cn = vec![""; nq];
     let vn = vec![""; nv];
+    let flat = [pn, rn, un].map(|t| {
+        quote! {
+            impl #pr::Flat for #t {
+                const LEN: usize = 0;
+                fn from_flat(_: &[f64]) -> Self {
+                    ::core::unreachable!("the model failed to compile")
+                }
+            }
+        }
+    });
     quote! {
         #ps
         #rs
         #us
+        #(#flat)*
         /// Stub: the model has errors.
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
         pub struct #mn;

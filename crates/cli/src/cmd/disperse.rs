@@ -54,6 +54,8 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub model: super::ModelArg,
 }
 
 fn fail(e: FlyError) -> Fail {
@@ -100,7 +102,7 @@ fn shard(opts: &Args) -> Result<Shard, Fail> {
 /// ETA), and prints the summary table; `--only I` prints run I's row.
 pub fn run(opts: Args) -> Result<(), Fail> {
     let out = opts.out.as_path();
-    let sc = super::scenario(opts.scenario.as_deref())?;
+    let sc = super::scenario(opts.scenario.as_deref(), &opts.model)?;
     let max = dispersion::MAX_RUNS;
     if opts.runs == 0 || opts.runs > max {
         return Err(Fail(2, format!("--runs: expected 1 to {max} runs, got {}", opts.runs)));

@@ -20,18 +20,20 @@ pub struct Args {
     /// 2) and list the flights it has; fly nothing, write nothing.
     #[arg(long)]
     pub check: bool,
+    #[command(flatten)]
+    pub model: super::ModelArg,
 }
 
 /// `eom fly`: checks the scenario (exit 2 naming every bad key), flies its
 /// cases with a progress bar, prints the summary table (exit 1 on a
 /// numerical failure, with its time and state).
 pub fn run(a: Args) -> Result<(), Fail> {
-    let Args { scenario, out, quiet, check } = a;
+    let Args { scenario, out, quiet, check, model } = a;
     let (scenario, out) = (scenario.as_deref(), out.as_path());
     use eom::flight::error::FlyError;
     use eom::studies::fly::fly;
     use eom::studies::fly::summary::table;
-    let sc = super::scenario(scenario)?;
+    let sc = super::scenario(scenario, &model)?;
     // the flights in order: the cases, then two per damping ratio of the sweep
     let mut names: Vec<String> = sc.cases.iter().map(|c| c.name.clone()).collect();
     for z in sc.sweep.iter().flat_map(|s| s.slosh_damping.iter()) {

@@ -12,7 +12,7 @@ pub mod state;
 pub mod tank;
 
 use eom::interp::Interpreter;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A failure and its exit status: 2 for bad input, 1 for a numerical failure.
 pub struct Fail(pub u8, pub String);
@@ -47,15 +47,40 @@ pub fn read(path: &Path) -> Result<String, Fail> {
     std::fs::read_to_string(path).map_err(|e| Fail(2, format!("cannot read `{}`: {e}", path.display())))
 }
 
+/// `--model FILE.eom` of the commands that fly (`fly`, `stability`,
+/// `disperse`, `state`).
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct ModelArg {
+    /// Launcher model file to fly, derived when the command starts and
+    /// evaluated from its tape, without a rebuild (default: the compiled
+    /// model whose sizes the scenario's fit)
+    #[arg(long, value_name = "FILE.eom")]
+    pub model: Option<PathBuf>,
+}
+
+impl ModelArg {
+    /// The launcher model of `--model`, derived and checked against the
+    /// launcher contract (exit 2 naming the file's line and column, or
+    /// every missing or misshapen name); `None` without the flag.
+    pub fn load(&self) -> Result<Option<eom::flight::model::LauncherModel>, Fail> {
+        let Some(path) = &self.model else { return Ok(None) };
+        let src = read(path)?;
+        let name = path.display().to_string();
+        eom::flight::model::LauncherModel::derive(&src, &name).map(Some).map_err(|e| Fail(2, e))
+    }
+}
+
 /// Reads and checks a scenario file, or the built-in paper scenario, with
-/// its `[dispersions]` table if it has one (exit 2 naming every bad key).
-pub fn scenario(path: Option<&Path>) -> Result<eom::flight::scenario::Scenario, Fail> {
+/// its `[dispersions]` table if it has one (exit 2 naming every bad key),
+/// to be flown with the launcher model of `model`.
+pub fn scenario(path: Option<&Path>, model: &ModelArg) -> Result<eom::flight::scenario::Scenario, Fail> {
     let text = match path {
         Some(p) => read(p)?,
         None => eom::flight::PAPER_SCENARIO.to_string(),
     };
+    let launcher = model.load()?;
     let name = path.map(|p| p.display().to_string()).unwrap_or_else(|| "paper-launcher.toml (built in)".into());
-    eom::studies::dispersion::spec::read_scenario(&text).map(|(sc, _)| sc).map_err(|errs| {
+    eom::studies::dispersion::spec::read_scenario(&text, launcher.as_ref()).map(|(sc, _)| sc).map_err(|errs| {
         Fail(
             2,
             format!("{name}: bad scenario:\n{}", errs.iter().map(|e| format!("  {e}")).collect::<Vec<_>>().join("\n")),

@@ -18,6 +18,8 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub model: super::ModelArg,
 }
 
 /// Parses `A:STEP:B` (seconds).
@@ -36,11 +38,11 @@ fn parse_times(spec: &str) -> Result<(f64, f64, f64), Fail> {
 /// bar, writes the tables and figures and prints the summary (exit 1 on a
 /// numerical failure).
 pub fn run(a: Args) -> Result<(), Fail> {
-    let Args { scenario, times, out, quiet } = a;
+    let Args { scenario, times, out, quiet, model } = a;
     let (scenario, times, out) = (scenario.as_deref(), times.as_deref(), out.as_path());
     use eom::flight::error::FlyError;
     use eom::studies::stability;
-    let sc = super::scenario(scenario)?;
+    let sc = super::scenario(scenario, &model)?;
     let (a, step, b) = match times {
         Some(s) => parse_times(s)?,
         None => (1.0, 1.0, sc.flight.duration),

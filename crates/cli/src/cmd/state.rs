@@ -21,21 +21,20 @@ pub struct Args {
     /// Time, s from lift-off.
     #[arg(long, default_value_t = 0.0)]
     pub at: f64,
-    /// Model whose keys to write (a launcher model with the flight's names or a
-    /// subset of them, e.g. fewer tanks or modes); models/launcher.eom if absent.
-    #[arg(long)]
-    pub model: Option<PathBuf>,
     /// Output file (JSON).
     #[arg(long)]
     pub out: PathBuf,
+    /// The launcher model flown, whose keys the state file has.
+    #[command(flatten)]
+    pub model: super::ModelArg,
 }
 
 /// Runs `eom state`.
 pub fn run(a: Args) -> Result<(), Fail> {
     let Args { scenario: scenario_path, case, at, model, out } = a;
-    let (case, model, out) = (case.as_str(), model.as_deref(), out.as_path());
-    let sc = scenario(scenario_path.as_deref())?;
-    let it = match model {
+    let (case, out) = (case.as_str(), out.as_path());
+    let sc = scenario(scenario_path.as_deref(), &model)?;
+    let it = match model.model.as_deref() {
         Some(m) => super::load(m)?,
         None => Interpreter::from_text(eom::flight::launcher::MODEL_TEXT)
             .map_err(|e| Fail(1, e.with_file("models/launcher.eom (built in)")))?,

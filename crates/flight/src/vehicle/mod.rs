@@ -5,11 +5,11 @@
 pub mod beam;
 pub mod schedule;
 
-use crate::scenario::{MODEL_MODES, Scenario};
+use crate::scenario::Scenario;
 use eom_models::vehicle::{Cylinder, DrainingTank, Vehicle, VehicleError};
 
 /// The vehicle's mass model (cylinders and draining tanks, with
-/// [`MODEL_MODES`] slosh modes per tank) from a scenario.
+/// its launcher model's slosh modes per tank) from a scenario.
 pub fn mass_model(sc: &Scenario) -> Result<Vehicle, VehicleError> {
     let structure = sc
         .vehicle
@@ -36,5 +36,5 @@ pub fn mass_model(sc: &Scenario) -> Result<Vehicle, VehicleError> {
             flow: t.flow,
         })
         .collect();
-    Vehicle::new(structure, tanks, MODEL_MODES)
+    Vehicle::new(structure, tanks, sc.model.shape().modes)
 }

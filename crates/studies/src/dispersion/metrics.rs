@@ -11,7 +11,8 @@
 
 use crate::fly::summary::settling_after;
 use eom_flight::history::flight_path_angle;
-use eom_flight::sim::{DELTA_P, Diagnostics, E0};
+use eom_flight::model::Shape;
+use eom_flight::sim::Diagnostics;
 use eom_flight::slosh::SloshLoads;
 use eom_runtime::attitude::euler_321;
 
@@ -103,12 +104,22 @@ pub struct Gather {
     attitude_error: Vec<f64>,
     top_reached: Option<f64>,
     top: Option<f64>,
+    /// Flight-state indices of the gimbal angles and the quaternion.
+    delta_p: usize,
+    e0: usize,
 }
 
 impl Gather {
-    /// For a flight through a wind whose top is `top` m (`None`: calm).
-    pub fn new(top: Option<f64>) -> Gather {
-        Gather { top, top_reached: if top.is_none() { Some(0.0) } else { None }, ..Default::default() }
+    /// For a flight of the model `shape` through a wind whose top is `top`
+    /// m (`None`: calm).
+    pub fn new(top: Option<f64>, shape: &Shape) -> Gather {
+        Gather {
+            top,
+            top_reached: if top.is_none() { Some(0.0) } else { None },
+            delta_p: shape.delta_p(),
+            e0: shape.e0,
+            ..Default::default()
+        }
     }
 
     /// The slosh loads `s` at time `t` (s): the start or an accepted
@@ -134,13 +145,14 @@ impl Gather {
             (qbar * beta / 1000.0).abs(),
             if qbar > 1000.0 { alpha.abs() } else { 0.0 },
             qbar,
-            x[DELTA_P].abs().max(x[DELTA_P + 1].abs()).to_degrees(),
+            x[self.delta_p].abs().max(x[self.delta_p + 1].abs()).to_degrees(),
             d.delta_rate[0].abs().max(d.delta_rate[1].abs()).to_degrees(),
         ];
         for (p, v) in self.peaks.iter_mut().zip(values) {
             *p = p.max(v);
         }
-        let (_, theta, _) = euler_321([x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]]);
+        let e0 = self.e0;
+        let (_, theta, _) = euler_321([x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]]);
         let v = d.velocity_ned;
         self.last = [d.altitude, v.norm(), flight_path_angle(&v, theta).to_degrees()];
         self.t.push(t);

@@ -228,7 +228,7 @@ impl Prepared {
             return failed(None, format!("the drawn scenario is refused: {}", list.join("; ")));
         }
         let top = if self.case.wind { sc.wind.top() } else { None };
-        let gather = std::cell::RefCell::new(metrics::Gather::new(top));
+        let gather = std::cell::RefCell::new(metrics::Gather::new(top, sc.model.shape()));
         let mut at_step = |t: f64, s: &eom_flight::slosh::SloshLoads| gather.borrow_mut().sample_loads(t, s);
         let flown = eom_flight::run::fly_with(
             &sc,

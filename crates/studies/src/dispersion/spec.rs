@@ -385,8 +385,13 @@ fn read_keys(table: toml::Value) -> Result<Dispersions, Vec<ScenarioError>> {
 /// [`MAX_KEY_ERRORS`](eom_flight::scenario::MAX_KEY_ERRORS) key errors in
 /// all. The dispersions' values are checked once the rest of the scenario
 /// reads (their draws are tried on it).
-pub fn read_scenario(text: &str) -> Result<(Scenario, Option<Dispersions>), Vec<ScenarioError>> {
-    match Scenario::from_toml(text) {
+///
+/// Flown with `model` when given ([`Scenario::from_toml_with`]).
+pub fn read_scenario(
+    text: &str,
+    model: Option<&eom_flight::model::LauncherModel>,
+) -> Result<(Scenario, Option<Dispersions>), Vec<ScenarioError>> {
+    match Scenario::from_toml_with(text, model) {
         Ok(sc) => {
             let ds = read(&sc)?;
             Ok((sc, ds))
@@ -642,10 +647,10 @@ mod tests {
             eom_flight::PAPER_SCENARIO
                 .replace("options = [850.0, 3000.0, 6000.0, 9000.0]", &format!("options = [{}]", options.join(", ")))
         };
-        let errors = read_scenario(&with(MAX_CHOICE_OPTIONS + 1)).err().unwrap_or_default();
+        let errors = read_scenario(&with(MAX_CHOICE_OPTIONS + 1), None).err().unwrap_or_default();
         let text = errors.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("\n");
         assert!(text.contains(".options`: expected at most 1000 options, found 1001 options"), "{text}");
-        let (_, ds) = read_scenario(&with(MAX_CHOICE_OPTIONS)).unwrap_or_else(|e| panic!("{e:?}"));
+        let (_, ds) = read_scenario(&with(MAX_CHOICE_OPTIONS), None).unwrap_or_else(|e| panic!("{e:?}"));
         let n = ds.map(|d| d.values.iter().filter_map(|v| v.options.as_ref().map(Vec::len)).max());
         assert_eq!(n, Some(Some(MAX_CHOICE_OPTIONS)));
     }

@@ -88,11 +88,8 @@ pub fn case_summary(run: &CaseRun) -> CaseSummary {
     let alpha_where =
         |min: f64| peak(&alpha.iter().zip(&qbar).filter(|(_, q)| **q > min).map(|(a, _)| *a).collect::<Vec<_>>());
     let (fy, fz) = (run.column("hinge_force_y_n"), run.column("hinge_force_z_n"));
-    let yaw_slosh = eom_flight::history::columns()
-        .iter()
-        .filter(|c| c.starts_with("psi_y_"))
-        .map(|c| peak(&run.column(c)))
-        .fold(0.0f64, f64::max);
+    let yaw_slosh =
+        run.columns.iter().filter(|c| c.starts_with("psi_y_")).map(|c| peak(&run.column(c))).fold(0.0f64, f64::max);
     CaseSummary {
         name: run.name.clone(),
         peak_sloshing_moment_nm: peak(&run.column("sloshing_moment_pitch_nm")),

@@ -29,17 +29,16 @@
 //! `1 + L`).
 
 use eom_flight::closed_loop::{LoopOutput, LoopState, closed_loop};
-use eom_flight::launcher::{Launcher, LauncherInputs};
-use eom_flight::scenario::MODEL_BENDING;
-use eom_flight::sim::{DELTA_P, E0, ETA_Y, Flight, INTEGRAL, NQ, NV, NX, U};
-use eom_runtime::{EvalError, Model};
-use nalgebra::{DMatrix, Quaternion, SVector, Vector3};
+use eom_flight::model::Shape;
+use eom_flight::sim::Flight;
+use eom_runtime::{Cholesky, EvalError};
+use nalgebra::{DMatrix, DVector, Quaternion, Vector3};
 use num_dual::Dual64;
 
 /// The frozen state components: position north, east, down.
 pub const FROZEN: [usize; 3] = [0, 1, 2];
 
-/// The Jacobians of the flight at one time (flight state order, [`NX`]).
+/// The Jacobians of the flight at one time (flight state order, `nx`).
 #[derive(Clone, Debug)]
 pub struct Linearization {
     /// `∂F/∂x`, closed loop (`NX × NX`; position columns zero).
@@ -54,43 +53,30 @@ pub struct Linearization {
 
 /// The flight state components the loop depends on (the seeds of the
 /// dual-number passes).
-fn loop_columns() -> Vec<usize> {
-    let mut c: Vec<usize> = (E0..E0 + 4).collect();
-    c.extend(U..U + 6);
-    c.extend(ETA_Y..ETA_Y + 2 * MODEL_BENDING);
-    c.extend([DELTA_P, DELTA_P + 1, INTEGRAL, INTEGRAL + 1]);
+fn loop_columns(sh: &Shape) -> Vec<usize> {
+    let mut c: Vec<usize> = (sh.e0..sh.e0 + 4).collect();
+    c.extend(sh.u_state()..sh.u_state() + 6);
+    c.extend(sh.eta_y..sh.eta_y + sh.bending);
+    c.extend(sh.eta_z..sh.eta_z + sh.bending);
+    c.extend([sh.delta_p(), sh.delta_p() + 1, sh.integral(), sh.integral() + 1]);
     c
 }
 
 /// The loop state in dual numbers, with unit derivative in flight state
 /// component `seed`.
-fn dual_state(x: &[f64], seed: usize) -> LoopState<Dual64> {
+fn dual_state(sh: &Shape, x: &[f64], seed: usize) -> LoopState<Dual64> {
     let d = |i: usize| Dual64::new(x[i], if i == seed { 1.0 } else { 0.0 });
+    let eta = |first: usize| std::array::from_fn(|b| if b < sh.bending { d(first + b) } else { Dual64::from(0.0) });
+    let (e0, u, dp, di) = (sh.e0, sh.u_state(), sh.delta_p(), sh.integral());
     LoopState {
-        attitude: Quaternion::new(d(3), d(4), d(5), d(6)),
-        velocity: Vector3::new(d(U), d(U + 1), d(U + 2)),
-        omega: Vector3::new(d(U + 3), d(U + 4), d(U + 5)),
-        eta_y: std::array::from_fn(|b| d(ETA_Y + b)),
-        eta_z: std::array::from_fn(|b| d(ETA_Y + MODEL_BENDING + b)),
-        delta: [d(DELTA_P), d(DELTA_P + 1)],
-        integral: [d(INTEGRAL), d(INTEGRAL + 1)],
+        attitude: Quaternion::new(d(e0), d(e0 + 1), d(e0 + 2), d(e0 + 3)),
+        velocity: Vector3::new(d(u), d(u + 1), d(u + 2)),
+        omega: Vector3::new(d(u + 3), d(u + 4), d(u + 5)),
+        eta_y: eta(sh.eta_y),
+        eta_z: eta(sh.eta_z),
+        delta: [d(dp), d(dp + 1)],
+        integral: [d(di), d(di + 1)],
     }
-}
-
-/// The model's inputs as one vector in the model's input order
-/// (`Launcher::INPUTS`: fields in declaration order, arrays flattened).
-pub fn input_vector(u: &LauncherInputs) -> Vec<f64> {
-    fn walk(v: &serde_json::Value, out: &mut Vec<f64>) {
-        match v {
-            serde_json::Value::Number(n) => out.push(n.as_f64().unwrap_or(f64::NAN)),
-            serde_json::Value::Array(a) => a.iter().for_each(|e| walk(e, out)),
-            serde_json::Value::Object(o) => o.values().for_each(|e| walk(e, out)),
-            _ => out.push(f64::NAN),
-        }
-    }
-    let mut out = Vec::with_capacity(Launcher::NU);
-    walk(&serde_json::to_value(u).unwrap_or_default(), &mut out);
-    out
 }
 
 /// The derivative parts of a dual-number loop output.
@@ -100,7 +86,7 @@ fn derivative(o: &LoopOutput<Dual64>) -> LoopOutput<f64> {
 
 /// Linearizes `flight` at `(t, x)` (see the module documentation).
 pub fn linearize(flight: &Flight, t: f64, x: &[f64]) -> Result<Linearization, EvalError> {
-    if x.len() != NX || x.iter().any(|v| !v.is_finite()) {
+    if x.len() != flight.shape().nx() || x.iter().any(|v| !v.is_finite()) {
         return Err(EvalError::NonFinite { what: "state".into() });
     }
     if flight.quasi_static().contains(&true) {
@@ -111,62 +97,77 @@ pub fn linearize(flight: &Flight, t: f64, x: &[f64]) -> Result<Linearization, Ev
         )));
     }
     let sc = flight.scenario();
+    let sh = flight.shape();
+    let (nq, nv, nx) = (sh.nq, sh.nv, sh.nx());
+    let (e0, dp, di) = (sh.e0, sh.delta_p(), sh.integral());
     let s = flight.schedule().at(t);
     let (frozen, g) = flight.frozen(t, x, &s);
-    let lp = closed_loop(sc, &frozen, &Flight::loop_state(x), None);
-    let u0 = Flight::inputs(&lp, &g);
-    let (p, r) = flight.parameters(&s, lp.axial_acceleration.max(1.0));
-    let (qv, wv) = Flight::model_state(x);
-    let dy = Launcher::dynamics(t, &qv, &wv, &p, &r, &u0);
-    let acc = flight.solve(&dy.mass, &dy.forces)?;
-    let jt = Launcher::jacobian_terms(t, &qv, &wv, &p, &r, &u0, &acc);
+    let lp = closed_loop(sc, &frozen, &flight.loop_state(x), None);
+    let mut v = flight.parameters(&s, lp.axial_acceleration.max(1.0));
+    v.u = flight.inputs(&lp, &g);
+    let (qv, wv) = flight.model_state(x);
+    let eq = flight.model().equations();
+    let locked = flight.locked();
+    let (mut rates0, mut acc) = (vec![0.0; nq], vec![0.0; nv]);
+    eq.accelerations(t, &qv, &wv, &v, locked, &mut rates0, &mut acc)?;
+    let chol = Cholesky::new(eq.mass(t, &qv, &wv, &v, locked))?;
+    // M_ff⁻¹ g_f, the locked rows held at zero
+    let solve = |mut g: DVector<f64>| {
+        for (i, &l) in locked.iter().enumerate() {
+            if l {
+                g[i] = 0.0;
+            }
+        }
+        chol.solve(&g)
+    };
+    let jt = eq.jacobian_terms(t, &qv, &wv, &v, &acc)?;
     // ∂q̂/∂q
-    let q = nalgebra::Vector4::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]);
+    let q = nalgebra::Vector4::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]);
     let qn = q.norm();
     let qh = q / qn;
     let dnorm = (nalgebra::Matrix4::identity() - qh * qh.transpose()) / qn;
     let zero_g = Vector3::zeros();
     let held = lp.delta_cmd.map(Dual64::from);
-    let mut closed = DMatrix::zeros(NX, NX);
-    let mut broken = DMatrix::zeros(NX, NX);
-    let mut output = DMatrix::zeros(2, NX);
-    let mut input = DMatrix::zeros(NX, 2);
-    let loop_cols = loop_columns();
-    for k in 3..NX {
+    let mut closed = DMatrix::zeros(nx, nx);
+    let mut broken = DMatrix::zeros(nx, nx);
+    let mut output = DMatrix::zeros(2, nx);
+    let mut input = DMatrix::zeros(nx, 2);
+    let loop_cols = loop_columns(sh);
+    for k in 3..nx {
         // the model-state part of the columns
-        let (mut rates, mut g_col) = (SVector::<f64, NQ>::zeros(), SVector::<f64, NV>::zeros());
-        if (3..7).contains(&k) {
+        let (mut rates, mut g_col) = (DVector::<f64>::zeros(nq), DVector::<f64>::zeros(nv));
+        if (e0..e0 + 4).contains(&k) {
             for j in 0..4 {
-                rates += jt.rates_x.column(3 + j) * dnorm[(j, k - 3)];
-                g_col += jt.accel_x.column(3 + j) * dnorm[(j, k - 3)];
+                rates += jt.rates_x.column(e0 + j) * dnorm[(j, k - e0)];
+                g_col += jt.accel_x.column(e0 + j) * dnorm[(j, k - e0)];
             }
-        } else if k < NQ + NV {
+        } else if k < nq + nv {
             rates += jt.rates_x.column(k);
             g_col += jt.accel_x.column(k);
         }
         // the loop's part
         let mut loop_rates = None;
         if loop_cols.contains(&k) {
-            let d = derivative(&closed_loop(sc, &frozen, &dual_state(x, k), Some(held)));
-            let du = nalgebra::DVector::from_vec(input_vector(&Flight::inputs(&d, &zero_g)));
-            rates += jt.rates_u * &du;
-            g_col += jt.accel_u * &du;
+            let d = derivative(&closed_loop(sc, &frozen, &dual_state(sh, x, k), Some(held)));
+            let du = DVector::from_vec(flight.inputs(&d, &zero_g));
+            rates += &jt.rates_u * &du;
+            g_col += &jt.accel_u * &du;
             output[(0, k)] = d.delta_cmd[0];
             output[(1, k)] = d.delta_cmd[1];
             loop_rates = Some((d.delta_rate, d.integral_rate));
         }
-        let a_col = flight.solve(&dy.mass, &g_col)?;
-        for i in 0..NQ {
+        let a_col = solve(g_col);
+        for i in 0..nq {
             closed[(i, k)] = rates[i];
         }
-        for i in 0..NV {
-            closed[(NQ + i, k)] = a_col[i];
+        for i in 0..nv {
+            closed[(nq + i, k)] = a_col[i];
         }
         if let Some((dr, ir)) = loop_rates {
-            closed[(DELTA_P, k)] = dr[0];
-            closed[(DELTA_P + 1, k)] = dr[1];
-            closed[(INTEGRAL, k)] = ir[0];
-            closed[(INTEGRAL + 1, k)] = ir[1];
+            closed[(dp, k)] = dr[0];
+            closed[(dp + 1, k)] = dr[1];
+            closed[(di, k)] = ir[0];
+            closed[(di + 1, k)] = ir[1];
         }
     }
     // the actuator input's columns, and the closed loop's actuator rows
@@ -174,9 +175,9 @@ pub fn linearize(flight: &Flight, t: f64, x: &[f64]) -> Result<Linearization, Ev
     for ch in 0..2 {
         let mut held = held;
         held[ch] = Dual64::new(lp.delta_cmd[ch], 1.0);
-        let d = derivative(&closed_loop(sc, &frozen, &dual_state(x, usize::MAX), Some(held)));
-        input[(DELTA_P, ch)] = d.delta_rate[0];
-        input[(DELTA_P + 1, ch)] = d.delta_rate[1];
+        let d = derivative(&closed_loop(sc, &frozen, &dual_state(sh, x, usize::MAX), Some(held)));
+        input[(dp, ch)] = d.delta_rate[0];
+        input[(dp + 1, ch)] = d.delta_rate[1];
     }
     let bc = &input * &output;
     closed += bc;

@@ -36,7 +36,7 @@ pub mod response;
 use eom_flight::error::{FlyError, write_atomic};
 use eom_flight::guidance::Steering;
 use eom_flight::scenario::{Case, Scenario};
-use eom_flight::sim::{Flight, NX};
+use eom_flight::sim::Flight;
 use modes::{Mode, plane_modes};
 use plane::{Plane, plane_system};
 use response::{LoopTransfer, Margins, Response, grid, margins, response};
@@ -285,7 +285,6 @@ fn state(nom: &Nominal, t: f64, case: &Case) -> Result<Vec<f64>, FlyError> {
         case: case.name.clone(),
         message: format!("t = {t} s is outside the flight (0 to {} s)", nom.t.last().copied().unwrap_or(0.0)),
     })?;
-    debug_assert_eq!(x.len(), NX);
     Ok(x)
 }
 

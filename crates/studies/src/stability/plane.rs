@@ -26,8 +26,7 @@
 //! der(δq)) − ½ ω₀ × φ`; the last term has no in-plane part.
 
 use super::linearize::Linearization;
-use eom_flight::scenario::{MODEL_BENDING, MODEL_MODES, MODEL_TANKS};
-use eom_flight::sim::{DELTA_P, E0, ETA_Y, ETA_Z, Flight, INTEGRAL, NQ, NX, PSI_Y, PSI_Z, U, velocity_of};
+use eom_flight::sim::Flight;
 use nalgebra::{DMatrix, DVector, Matrix4, RowDVector, Vector4};
 
 /// The attitude plane.
@@ -78,7 +77,7 @@ pub struct PlaneSystem {
     /// `c`.
     pub output: RowDVector<f64>,
     /// The map of plane states to flight-state perturbations, `δx = E z`
-    /// (`NX × n`; the attitude through `δq = ½ q₀ ⊗ (0, φ)`).
+    /// (`nx × n`; the attitude through `δq = ½ q₀ ⊗ (0, φ)`).
     pub embed: DMatrix<f64>,
     /// Index of the integrated attitude error among the states (the
     /// controller, left out of the open loop).
@@ -100,11 +99,12 @@ fn left(a: &Vector4<f64>) -> Matrix4<f64> {
 
 fn slots(flight: &Flight, plane: Plane) -> (Vec<String>, Vec<Slot>, Vec<Group>) {
     let locked = flight.locked();
-    // velocity 6 + n is the rate of coordinate 7 + n
-    let free = |c: usize| !locked[velocity_of(c)];
+    let sh = flight.shape();
+    let free = |c: usize| !locked[sh.velocity_of(c)];
+    let u = sh.u_state();
     let (axis, vel, rate, psi, eta, s) = match plane {
-        Plane::Pitch => (1, U + 2, U + 4, PSI_Z, ETA_Z, ("theta", "w", "q", "psi_z", "eta_z")),
-        Plane::Yaw => (2, U + 1, U + 5, PSI_Y, ETA_Y, ("yaw", "v", "r", "psi_y", "eta_y")),
+        Plane::Pitch => (1, u + 2, u + 4, sh.psi_z, sh.eta_z, ("theta", "w", "q", "psi_z", "eta_z")),
+        Plane::Yaw => (2, u + 1, u + 5, sh.psi_y, sh.eta_y, ("yaw", "v", "r", "psi_y", "eta_y")),
     };
     let k = match plane {
         Plane::Pitch => 0,
@@ -118,18 +118,18 @@ fn slots(flight: &Flight, plane: Plane) -> (Vec<String>, Vec<Slot>, Vec<Group>) 
         names.push(name.clone());
         names.push(format!("der({name})"));
         slot.push(Slot::State(c));
-        slot.push(Slot::State(NQ + velocity_of(c)));
+        slot.push(Slot::State(sh.nq + sh.velocity_of(c)));
         groups.push(Group { name: label, states: vec![i, i + 1] });
     };
-    for j in 0..MODEL_TANKS {
-        for m in 0..MODEL_MODES {
-            let c = psi + j * MODEL_MODES + m;
+    for j in 0..sh.tanks {
+        for m in 0..sh.modes {
+            let c = psi + sh.bob(j, m);
             if free(c) {
                 pair(format!("{}[{j},{m}]", s.3), format!("slosh {j} {m}"), c, &mut names, &mut slot);
             }
         }
     }
-    for b in 0..MODEL_BENDING {
+    for b in 0..sh.bending {
         let c = eta + b;
         if free(c) {
             pair(format!("{}[{b}]", s.4), format!("bending {b}"), c, &mut names, &mut slot);
@@ -137,22 +137,23 @@ fn slots(flight: &Flight, plane: Plane) -> (Vec<String>, Vec<Slot>, Vec<Group>) 
     }
     let i = names.len();
     names.push(if k == 0 { "delta_p" } else { "delta_y" }.into());
-    slot.push(Slot::State(DELTA_P + k));
+    slot.push(Slot::State(sh.delta_p() + k));
     names.push(if k == 0 { "integral_pitch_error" } else { "integral_yaw_error" }.into());
-    slot.push(Slot::State(INTEGRAL + k));
+    slot.push(Slot::State(sh.integral() + k));
     groups.push(Group { name: "actuator".into(), states: vec![i] });
     groups.push(Group { name: "controller".into(), states: vec![i + 1] });
     (names, slot, groups)
 }
 
-/// The row and column maps of the plane's states: `z → δx` (`NX × n`) and
-/// `δẋ → ż` (`n × NX`).
-fn maps(x: &[f64], slot: &[Slot]) -> (DMatrix<f64>, DMatrix<f64>) {
-    let q0 = Vector4::new(x[E0], x[E0 + 1], x[E0 + 2], x[E0 + 3]).normalize();
+/// The row and column maps of the plane's states: `z → δx` (`nx × n`) and
+/// `δẋ → ż` (`n × nx`).
+fn maps(sh: &eom_flight::model::Shape, x: &[f64], slot: &[Slot]) -> (DMatrix<f64>, DMatrix<f64>) {
+    let e0 = sh.e0;
+    let q0 = Vector4::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]).normalize();
     let (lq, lc) = (left(&q0), left(&Vector4::new(q0[0], -q0[1], -q0[2], -q0[3])));
     let n = slot.len();
-    let mut e = DMatrix::zeros(NX, n);
-    let mut r = DMatrix::zeros(n, NX);
+    let mut e = DMatrix::zeros(sh.nx(), n);
+    let mut r = DMatrix::zeros(n, sh.nx());
     for (i, s) in slot.iter().enumerate() {
         match *s {
             Slot::State(c) => {
@@ -161,8 +162,8 @@ fn maps(x: &[f64], slot: &[Slot]) -> (DMatrix<f64>, DMatrix<f64>) {
             }
             Slot::Attitude(axis) => {
                 for m in 0..4 {
-                    e[(3 + m, i)] = 0.5 * lq[(m, axis + 1)];
-                    r[(i, 3 + m)] = 2.0 * lc[(axis + 1, m)];
+                    e[(e0 + m, i)] = 0.5 * lq[(m, axis + 1)];
+                    r[(i, e0 + m)] = 2.0 * lc[(axis + 1, m)];
                 }
             }
         }
@@ -173,7 +174,7 @@ fn maps(x: &[f64], slot: &[Slot]) -> (DMatrix<f64>, DMatrix<f64>) {
 /// The plane system of `lin` (the linearization of `flight` at state `x`).
 pub fn plane_system(lin: &Linearization, flight: &Flight, x: &[f64], plane: Plane) -> PlaneSystem {
     let (names, slot, groups) = slots(flight, plane);
-    let (e, r) = maps(x, &slot);
+    let (e, r) = maps(flight.shape(), x, &slot);
     let k = if plane == Plane::Pitch { 0 } else { 1 };
     let controller = names.len() - 1;
     PlaneSystem {
@@ -195,7 +196,7 @@ pub fn joint_closed(lin: &Linearization, flight: &Flight, x: &[f64]) -> DMatrix<
     let (_, mut sp, _) = slots(flight, Plane::Pitch);
     let (_, sy, _) = slots(flight, Plane::Yaw);
     sp.extend(sy);
-    let (e, r) = maps(x, &sp);
+    let (e, r) = maps(flight.shape(), x, &sp);
     &r * &lin.closed * &e
 }
 
@@ -205,8 +206,8 @@ pub fn joint_closed(lin: &Linearization, flight: &Flight, x: &[f64]) -> DMatrix<
 pub fn cross_coupling(lin: &Linearization, flight: &Flight, x: &[f64]) -> f64 {
     let (_, sp, _) = slots(flight, Plane::Pitch);
     let (_, sy, _) = slots(flight, Plane::Yaw);
-    let (ep, rp) = maps(x, &sp);
-    let (ey, ry) = maps(x, &sy);
+    let (ep, rp) = maps(flight.shape(), x, &sp);
+    let (ey, ry) = maps(flight.shape(), x, &sy);
     let inner = (&rp * &lin.closed * &ep).amax().max((&ry * &lin.closed * &ey).amax());
     let cross = (&rp * &lin.closed * &ey).amax().max((&ry * &lin.closed * &ep).amax());
     cross / inner

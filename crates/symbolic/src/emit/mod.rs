@@ -140,6 +140,46 @@ pub(crate) fn data_struct(name: &Ident, doc: &str, fields: &[(String, TokenStrea
     }
 }
 
+/// `impl Flat for name`: the struct from the flat list of its elements
+/// (`eom_runtime::layout::Flat`), for `families` with their rate counts
+/// (`None`: one value an element; `Some(n)`: `n` rates an element, the
+/// innermost dimension when `n > 1`).
+pub(crate) fn flat_impl(name: &Ident, families: &[(&Family, Option<usize>)]) -> TokenStream {
+    let pr = quote!(::eom::__private);
+    let mut sets = Vec::new();
+    let mut at = 0usize;
+    for (fam, rates) in families {
+        for k in fam.start..fam.start + fam.len() {
+            match rates {
+                None => {
+                    let e = element_access(&quote!(s), fam, k, None);
+                    sets.push(quote!(#e = v[#at];));
+                    at += 1;
+                }
+                Some(n) => {
+                    for o in 0..*n {
+                        let e = element_access(&quote!(s), fam, k, (*n > 1).then_some(o));
+                        sets.push(quote!(#e = v[#at];));
+                        at += 1;
+                    }
+                }
+            }
+        }
+    }
+    quote! {
+        impl #pr::Flat for #name {
+            const LEN: usize = #at;
+            #[allow(unused_variables, unused_mut)]
+            fn from_flat(v: &[f64]) -> Self {
+                assert!(v.len() >= #at, "a flat list of {} values for {} elements", v.len(), #at);
+                let mut s = <Self as ::core::default::Default>::default();
+                #(#sets)*
+                s
+            }
+        }
+    }
+}
+
 /// Largest evaluation (operations after CSE) whose `dynamics` and
 /// `solve_mass` are marked `#[inline]`. A small model's evaluation costs
 /// tens of nanoseconds, where the call and the copies of its result are
@@ -186,6 +226,10 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
     let ps = data_struct(&n.params, &doc_p, &param_fields);
     let rs = data_struct(&n.rates, &doc_r, &rate_fields);
     let us = data_struct(&n.inputs, &doc_u, &input_fields);
+    let p_flat: Vec<_> = m.params.families.iter().map(|f| (f, None)).collect();
+    let r_flat: Vec<_> = m.params.families.iter().filter_map(|f| Some((f, Some(f.varying? as usize)))).collect();
+    let u_flat: Vec<_> = m.inputs.families.iter().map(|f| (f, None)).collect();
+    let flats = [flat_impl(&n.params, &p_flat), flat_impl(&n.rates, &r_flat), flat_impl(&n.inputs, &u_flat)];
 
     let tape = crate::lower::tape::compile(&m.pool, &{
         let mut v = eq.mass.clone();
@@ -273,6 +317,7 @@ pub fn generate(eq: &Equations, opts: Options) -> TokenStream {
         #ps
         #rs
         #us
+        #(#flats)*
         #[doc = #doc_model]
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
         pub struct #mn;
@@ -439,7 +484,8 @@ pub(crate) fn layout_consts(m: &crate::elaborate::Model) -> TokenStream {
             .iter()
             .map(|f| {
                 let (name, offset, dims, lows) = (&f.name, f.start, &f.dims, &f.lows);
-                quote!(#pr::LayoutFamily { name: #name, offset: #offset, dims: &[#(#dims),*], lows: &[#(#lows),*] })
+                let rates = f.varying.unwrap_or(0) as usize;
+                quote!(#pr::LayoutFamily { name: #name, offset: #offset, dims: &[#(#dims),*], lows: &[#(#lows),*], rates: #rates })
             })
             .collect();
         for (f, e) in families.iter().zip(&entries) {

@@ -3,8 +3,10 @@
 //!
 //! * [`lex`]: tokens with their positions;
 //! * [`parse`]: the recursive-descent parser, with its nesting limit;
-//! * [`ast`]: the syntax tree.
+//! * [`ast`]: the syntax tree;
+//! * [`resize`]: new sizes for its index ranges.
 
 pub mod ast;
 pub mod lex;
 pub mod parse;
+pub mod resize;

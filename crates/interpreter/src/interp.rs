@@ -68,6 +68,18 @@ impl Interpreter {
         Interpreter { eq, model }
     }
 
+    /// The tape evaluator of the equations.
+    pub fn tape_model(&self) -> &TapeModel {
+        &self.model
+    }
+
+    /// The tape evaluator, without the derivation (which, holding the
+    /// model file's source positions, stays on its thread; the evaluator
+    /// can be shared between threads).
+    pub fn into_tape_model(self) -> TapeModel {
+        self.model
+    }
+
     /// Evaluates at a point given by symbol values.
     pub fn evaluate(&self, values: &[f64]) -> Evaluation {
         let nv = self.eq.nv();
@@ -121,7 +133,10 @@ impl Interpreter {
 /// The Jacobians of an interpreted model (see
 /// [`eom_symbolic::mechanics::linearize`]).
 pub struct Linearizer {
-    eq: Equations,
+    nq: usize,
+    nv: usize,
+    /// Symbols of the derivation with the Jacobians' (the accelerations).
+    symbols: usize,
     jac: eom_symbolic::mechanics::linearize::Jacobians,
     tape: Program,
     dynamics: Program,
@@ -136,44 +151,45 @@ impl Linearizer {
         let mut d = eq.mass.clone();
         d.extend(&eq.forces);
         let dynamics = eom_symbolic::lower::tape::compile(&eq.model.pool, &d).program();
-        Linearizer { eq, jac, tape, dynamics }
+        Linearizer { nq: eq.nq(), nv: eq.nv(), symbols: eq.pool().symbols().len(), jac, tape, dynamics }
     }
 
-    /// `A = ∂F/∂x` and `B = ∂F/∂u` of `der(x) = F(x, u, t)` at a point
-    /// (symbol values of the model the linearizer was made from).
-    pub fn linearize(&self, values: &[f64]) -> Result<(DMatrix<f64>, DMatrix<f64>), EvalError> {
-        let (nq, nv, n, nu) = (self.eq.nq(), self.eq.nv(), self.jac.n, self.jac.nu);
+    /// The un-solved Jacobian terms at a point (symbol values of the model
+    /// the linearizer was made from) and accelerations `a` there:
+    /// `∂(B w)/∂x` (`nq × n`), `∂(B w)/∂u` (`nq × nu`), `∂f/∂x − (∂M/∂x) a`
+    /// (`nv × n`) and `∂f/∂u − (∂M/∂u) a` (`nv × nu`), as the compiled
+    /// models' `jacobian_terms` (`eom_runtime::JacobianTerms`).
+    pub fn terms(&self, values: &[f64], a: &[f64]) -> [DMatrix<f64>; 4] {
         let mut vals = values.to_vec();
-        vals.resize(self.eq.pool().symbols().len(), 0.0);
-        let mf = self.dynamics.eval(&vals, &mut Vec::new());
-        let chol = eom_runtime::Cholesky::new(DMatrix::from_row_slice(nv, nv, &mf[..nv * nv]))?;
-        let a = chol.solve(&DVector::from_column_slice(&mf[nv * nv..]));
+        vals.resize(self.symbols, 0.0);
         for (j, s) in self.jac.accelerations.iter().enumerate() {
             vals[s.0 as usize] = a[j];
         }
         let out = self.tape.eval(&vals, &mut Vec::new());
-        let [rates_x, rates_u, accel_x, accel_u] = self.jac.blocks();
+        self.jac.blocks().map(|b| DMatrix::from_fn(b.rows, b.cols, |i, k| out[b.at(i, k)]))
+    }
+
+    /// `A = ∂F/∂x` and `B = ∂F/∂u` of `der(x) = F(x, u, t)` at a point
+    /// (symbol values of the model the linearizer was made from): the
+    /// [`Linearizer::terms`] at the point's accelerations `a = M⁻¹ f`, their
+    /// acceleration rows solved with `M`.
+    pub fn linearize(&self, values: &[f64]) -> Result<(DMatrix<f64>, DMatrix<f64>), EvalError> {
+        let (nq, nv, n, nu) = (self.nq, self.nv, self.jac.n, self.jac.nu);
+        let mut vals = values.to_vec();
+        vals.resize(self.symbols, 0.0);
+        let mf = self.dynamics.eval(&vals, &mut Vec::new());
+        let chol = eom_runtime::Cholesky::new(DMatrix::from_row_slice(nv, nv, &mf[..nv * nv]))?;
+        let a = chol.solve(&DVector::from_column_slice(&mf[nv * nv..]));
+        let [rates_x, rates_u, accel_x, accel_u] = self.terms(values, a.as_slice());
         let mut ja = DMatrix::zeros(n, n);
         let mut jb = DMatrix::zeros(n, nu);
-        for i in 0..nq {
-            for k in 0..n {
-                ja[(i, k)] = out[rates_x.at(i, k)];
-            }
-            for j in 0..nu {
-                jb[(i, j)] = out[rates_u.at(i, j)];
-            }
-        }
+        ja.rows_mut(0, nq).copy_from(&rates_x);
+        jb.rows_mut(0, nq).copy_from(&rates_u);
         for k in 0..n {
-            let s = chol.solve(&DVector::from_fn(nv, |i, _| out[accel_x.at(i, k)]));
-            for i in 0..nv {
-                ja[(nq + i, k)] = s[i];
-            }
+            ja.view_mut((nq, k), (nv, 1)).copy_from(&chol.solve(&accel_x.column(k).into_owned()));
         }
         for j in 0..nu {
-            let s = chol.solve(&DVector::from_fn(nv, |i, _| out[accel_u.at(i, j)]));
-            for i in 0..nv {
-                jb[(nq + i, j)] = s[i];
-            }
+            jb.view_mut((nq, j), (nv, 1)).copy_from(&chol.solve(&accel_u.column(j).into_owned()));
         }
         Ok((ja, jb))
     }

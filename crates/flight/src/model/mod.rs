@@ -1,0 +1,125 @@
+//! The launcher model the flight drives: the contract it follows (the
+//! names it declares, [`contract`]), its sizes and offsets ([`Shape`]) and
+//! its equations ([`Equations`]), compiled by the macro ([`compiled`]: the
+//! built-in model and the compiled layouts of `eom-launcher`) or derived
+//! from a model file at run time ([`derived`]).
+
+pub mod compiled;
+pub mod contract;
+pub mod derived;
+pub mod equations;
+
+pub use contract::{ContractError, MAX_BENDING, Shape};
+pub use equations::{Equations, Terms, Values, lock};
+
+use std::sync::{Arc, OnceLock};
+
+/// A launcher model: a cheap handle (shared) to its equations.
+#[derive(Clone)]
+pub struct LauncherModel {
+    equations: Arc<dyn Equations>,
+    /// Where it came from: `built-in`, `compiled T × K × B`, or the file.
+    pub origin: String,
+}
+
+impl std::fmt::Debug for LauncherModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "LauncherModel({}, {}, {})", self.shape().name, self.shape().size_text(), self.origin)
+    }
+}
+
+impl PartialEq for LauncherModel {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.equations, &other.equations)
+    }
+}
+
+impl Default for LauncherModel {
+    fn default() -> Self {
+        LauncherModel::builtin()
+    }
+}
+
+/// The compiled launcher models: the built-in `models/launcher.eom` and the
+/// layouts `eom-launcher` compiles besides it, by `(T, K, B)`.
+fn compiled_models() -> &'static [(usize, usize, usize, LauncherModel)] {
+    static MODELS: OnceLock<Vec<(usize, usize, usize, LauncherModel)>> = OnceLock::new();
+    MODELS.get_or_init(|| {
+        let mut out = Vec::new();
+        let mut add = |r: Result<Arc<dyn Equations>, ContractError>, origin: &str| match r {
+            Ok(eq) => {
+                let s = eq.shape();
+                let (t, k, b) = (s.tanks, s.modes, s.bending);
+                let origin = format!("{origin} {}", s.size_text());
+                out.push((t, k, b, LauncherModel { equations: eq, origin }));
+            }
+            // the built-in model follows the contract (a test); a broken
+            // edit of models/launcher.eom is reported where it is used
+            Err(e) => eprintln!("{e}"),
+        };
+        macro_rules! register {
+            ($m:ty, $origin:expr, $add:ident) => {
+                $add(compiled::compiled!($m).map(|c| Arc::new(c) as Arc<dyn Equations>), $origin)
+            };
+        }
+        eom_launcher::for_each_layout!(register!(add));
+        out
+    })
+}
+
+impl LauncherModel {
+    /// The built-in launcher model (`models/launcher.eom`, compiled).
+    /// Panics if the built-in model does not follow the contract (an edit
+    /// of `models/launcher.eom` that breaks it; [`LauncherModel::try_builtin`]
+    /// reports it).
+    pub fn builtin() -> LauncherModel {
+        Self::try_builtin().unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The built-in launcher model, or the contract's problems with it.
+    pub fn try_builtin() -> Result<LauncherModel, ContractError> {
+        match compiled_models().first() {
+            Some((_, _, _, m)) => Ok(m.clone()),
+            None => {
+                let l = &crate::launcher::Launcher::LAYOUT;
+                use eom_runtime::Model;
+                Shape::new(crate::launcher::Launcher::NAME, l, crate::launcher::Launcher::NORM_GROUPS)
+                    .map(|_| unreachable!("a built-in model that follows the contract is compiled"))
+            }
+        }
+    }
+
+    /// The compiled model of `T × K × B` tanks, slosh modes and bending
+    /// modes, if one is compiled.
+    pub fn compiled(tanks: usize, modes: usize, bending: usize) -> Option<LauncherModel> {
+        compiled_models().iter().find(|(t, k, b, _)| (*t, *k, *b) == (tanks, modes, bending)).map(|m| m.3.clone())
+    }
+
+    /// The sizes of every compiled model, `(T, K, B)`.
+    pub fn compiled_sizes() -> Vec<(usize, usize, usize)> {
+        compiled_models().iter().map(|(t, k, b, _)| (*t, *k, *b)).collect()
+    }
+
+    /// A launcher model derived from the model file text `src` read from
+    /// `origin` (a path, for messages), evaluated from its tape.
+    pub fn derive(src: &str, origin: &str) -> Result<LauncherModel, String> {
+        let d = derived::Derived::from_text(src).map_err(|e| format!("{origin}: {e}"))?;
+        Ok(LauncherModel { equations: Arc::new(d), origin: origin.to_string() })
+    }
+
+    /// [`LauncherModel::derive`] of the file at `path`.
+    pub fn from_file(path: &std::path::Path) -> Result<LauncherModel, String> {
+        let src = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Self::derive(&src, &path.display().to_string())
+    }
+
+    /// Its sizes and offsets.
+    pub fn shape(&self) -> &Shape {
+        self.equations.shape()
+    }
+
+    /// Its equations.
+    pub fn equations(&self) -> &dyn Equations {
+        &*self.equations
+    }
+}
