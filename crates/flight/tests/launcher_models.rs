@@ -64,7 +64,7 @@ fn flat_values_land_in_the_generated_fields() {
     let p = LauncherParameters::from_flat(&count(l.parameter_count()));
     assert_eq!(p.m, Launcher::P_M.offset as f64);
     assert_eq!(p.ms[1][2], (Launcher::P_MS.offset + 3 + 2) as f64);
-    assert_eq!(p.Phz[1][0][1], (Launcher::P_PHZ.offset + (3 + 0) * 2 + 1) as f64);
+    assert_eq!(p.Phz[1][1][1], (Launcher::P_PHZ.offset + (3 + 1) * 2 + 1) as f64);
     let r = LauncherRates::from_flat(&count(l.rate_count()));
     let ms = l.rate_offset("ms").unwrap_or_else(|| panic!("ms has rates"));
     assert_eq!(r.ms[1][2], [(ms + 2 * 5) as f64, (ms + 2 * 5 + 1) as f64]);
