@@ -18,8 +18,11 @@ use std::sync::{Arc, OnceLock};
 #[derive(Clone)]
 pub struct LauncherModel {
     equations: Arc<dyn Equations>,
-    /// Where it came from: `built-in`, `compiled T × K × B`, or the file.
+    /// Where it came from: `built-in T × K × B`, `compiled T × K × B`, or
+    /// the file it was read from.
     pub origin: String,
+    /// The model file's text, for a model derived at run time.
+    source: Option<Arc<str>>,
 }
 
 impl std::fmt::Debug for LauncherModel {
@@ -51,7 +54,7 @@ fn compiled_models() -> &'static [(usize, usize, usize, LauncherModel)] {
                 let s = eq.shape();
                 let (t, k, b) = (s.tanks, s.modes, s.bending);
                 let origin = format!("{origin} {}", s.size_text());
-                out.push((t, k, b, LauncherModel { equations: eq, origin }));
+                out.push((t, k, b, LauncherModel { equations: eq, origin, source: None }));
             }
             // the built-in model follows the contract (a test); a broken
             // edit of models/launcher.eom is reported where it is used
@@ -104,13 +107,24 @@ impl LauncherModel {
     /// `origin` (a path, for messages), evaluated from its tape.
     pub fn derive(src: &str, origin: &str) -> Result<LauncherModel, String> {
         let d = derived::Derived::from_text(src).map_err(|e| format!("{origin}: {e}"))?;
-        Ok(LauncherModel { equations: Arc::new(d), origin: origin.to_string() })
+        Ok(LauncherModel { equations: Arc::new(d), origin: origin.to_string(), source: Some(src.into()) })
     }
 
     /// [`LauncherModel::derive`] of the file at `path`.
     pub fn from_file(path: &std::path::Path) -> Result<LauncherModel, String> {
         let src = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
         Self::derive(&src, &path.display().to_string())
+    }
+
+    /// The model file's text, for a model derived at run time (`None` for
+    /// a compiled one).
+    pub fn source(&self) -> Option<&str> {
+        self.source.as_deref()
+    }
+
+    /// True for the built-in compiled model.
+    pub fn is_builtin(&self) -> bool {
+        compiled_models().first().is_some_and(|m| m.3 == *self)
     }
 
     /// Its sizes and offsets.

@@ -145,7 +145,9 @@ fn sha256(text: &str) -> String {
 /// The campaign's scenario as TOML, the text its identity is the digest
 /// of: the scenario's tables in their order, then `[dispersions]` as read
 /// (its keys in the order of [`Dispersions`]' fields, whatever order the
-/// file gave them in).
+/// file gave them in). A campaign flown with another launcher model than
+/// the built-in one begins with a comment naming it (and the SHA-256 of a
+/// model file's text), so that shards of different models do not merge.
 fn canonical(sc: &Scenario, ds: &Dispersions) -> Result<String, String> {
     #[derive(serde::Serialize)]
     struct Canonical<'a> {
@@ -154,7 +156,13 @@ fn canonical(sc: &Scenario, ds: &Dispersions) -> Result<String, String> {
         dispersions: &'a Dispersions,
     }
     let scenario = Scenario { dispersions: None, ..sc.clone() };
-    toml::to_string(&Canonical { scenario: &scenario, dispersions: ds }).map_err(|e| e.to_string())
+    let text = toml::to_string(&Canonical { scenario: &scenario, dispersions: ds }).map_err(|e| e.to_string())?;
+    let m = &sc.model;
+    if m.is_builtin() {
+        return Ok(text);
+    }
+    let file = m.source().map(|s| format!(", model file SHA-256 {}", sha256(s))).unwrap_or_default();
+    Ok(format!("# launcher model: {} {} ({}){file}\n{text}", m.shape().name, m.shape().size_text(), m.origin))
 }
 
 /// Prepares the campaign of `sc` (which must have `[dispersions]`): checks
@@ -220,6 +228,8 @@ impl Prepared {
             Ok(sc) => sc,
             Err(e) => return failed(None, format!("the draw does not make a scenario: {e}")),
         };
+        // the model is not a key of the scenario's table: the nominal's
+        sc.model = self.scenario.model.clone();
         // the table was checked with the nominal scenario; checked again
         // here it would try every draw's probes on every run
         sc.dispersions = None;
