@@ -348,3 +348,28 @@ fn distributions_have_their_moments_over_1e5_draws() {
     };
     assert_eq!(spec.distribution(), Distribution1::Uniform { low: 1.0, high: 4.0 });
 }
+
+/// A campaign of the three-tank vehicle flies every run with its own
+/// launcher model (the drawn scenarios are read back from TOML, where the
+/// model is not a key), and its identity names that model.
+#[test]
+fn a_campaign_of_another_vehicle_flies_its_model_in_every_run() {
+    let text =
+        include_str!("../../../scenarios/examples/three-tank.toml").replacen("duration = 120.0", "duration = 30.0", 1);
+    let p = prepare(&Scenario::from_toml(&text).unwrap_or_else(|e| panic!("{e:?}"))).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(p.scenario.model.shape().size_text(), "3 × 2 × 1");
+    for run in 0..3 {
+        let row = p.run_one(1, run);
+        assert_eq!(row.status, Status::Ok, "run {run}");
+        // every metric but the settling time (the wind blows past 30 s)
+        let missing: Vec<&str> = dispersion::metrics::METRICS
+            .iter()
+            .zip(&row.metrics)
+            .filter(|(_, m)| m.is_none())
+            .map(|((name, _), _)| *name)
+            .collect();
+        assert_eq!(missing, ["settling_s"], "run {run}");
+    }
+    let built_in = prepared();
+    assert_ne!(p.campaign(1, 10, Shard::WHOLE).scenario_sha256, built_in.campaign(1, 10, Shard::WHOLE).scenario_sha256);
+}
