@@ -57,7 +57,21 @@ impl Guard {
             }
         }
         if d.altitude < GROUND {
-            return Err(format!("ground impact: altitude {:.1} m (below {GROUND} m)", d.altitude));
+            // after a turn-over (fast, off the vertical) the likely cause is
+            // the pitch programme, not the vehicle
+            let v = d.velocity_ned;
+            let hint = if t > 0.0 && v.norm() > 100.0 && v.z > 0.0 {
+                match &sc.guidance.gravity_turn {
+                    Some(gt) if sc.guidance.law == crate::scenario::Law::GravityTurn && gt.target_flight_path_deg.is_none() => format!(
+                        "; the vehicle fell back after turning over: a kick of {}° (guidance.gravity_turn.kick_angle_deg) is too much for its thrust-to-weight; guidance.gravity_turn.target_flight_path_deg has the design flight solve for the kick",
+                        gt.kick_angle_deg
+                    ),
+                    _ => "; the vehicle fell back after turning over: the pitch programme turns it over too far for its thrust-to-weight".into(),
+                }
+            } else {
+                String::new()
+            };
+            return Err(format!("ground impact: altitude {:.1} m (below {GROUND} m){hint}", d.altitude));
         }
         let (alpha, beta) = (d.air_data.alpha.to_degrees(), d.air_data.beta.to_degrees());
         if d.air_data.speed > ANGLE_SPEED && (alpha.abs() > MAX_ANGLE_DEG || beta.abs() > MAX_ANGLE_DEG) {

@@ -7,7 +7,7 @@
 use crate::error::FlyError;
 use crate::guidance::{GravityTurn, Programme, Steering, Table};
 use crate::history::{CaseRun, columns, row};
-use crate::scenario::{Case, Law, Scenario};
+use crate::scenario::{Case, GravityTurnSpec, Law, Scenario};
 use crate::sim::{Diagnostics, Flight};
 use crate::slosh::SloshLoads;
 use eom_runtime::{Method, Options, Stats, System, integrate, integrate_with_steps};
@@ -54,13 +54,128 @@ pub fn steering(sc: &Scenario) -> Result<Steering, FlyError> {
     match (g.law, &g.gravity_turn, &g.pitch_rate_programme) {
         (Law::PitchRateProgramme, _, Some(p)) => Ok(Steering::Programme(Programme::new(p))),
         (Law::GravityTurn, Some(gt), _) => {
-            let mut samples = Vec::new();
-            let design = Steering::GravityTurn(GravityTurn::new(gt));
-            fly_with(sc, &design_case(), design, Loads::None, &mut |_, _, d| samples.push(d.command))?;
+            let gt = match gt.target_flight_path_deg {
+                Some(target) => solve_kick(sc, gt, target)?,
+                None => gt.clone(),
+            };
+            let (samples, _) = design_flight(sc, &gt)?;
             Ok(Steering::Table(Table::new(sc.flight.output_step, samples)))
         }
         _ => Err(FlyError::Setup { case: "design".into(), message: "the guidance law's table is missing".into() }),
     }
+}
+
+/// The design flight of the gravity turn `gt`: its pitch commands at every
+/// output, and its flight-path angle at burnout (deg above the local
+/// horizontal, of the ground-relative velocity).
+fn design_flight(sc: &Scenario, gt: &GravityTurnSpec) -> Result<(Vec<crate::guidance::PitchCommand>, f64), FlyError> {
+    let mut samples = Vec::new();
+    let mut gamma = f64::NAN;
+    let design = Steering::GravityTurn(GravityTurn::new(gt));
+    fly_with(sc, &design_case(), design, Loads::None, &mut |_, _, d| {
+        samples.push(d.command);
+        let v = d.velocity_ned;
+        gamma = (-v.z).atan2(v.xy().norm()).to_degrees();
+    })?;
+    Ok((samples, gamma))
+}
+
+/// Smallest and largest kick angles the shooting tries, degrees.
+pub const KICK_RANGE_DEG: (f64, f64) = (1e-3, 45.0);
+
+/// The gravity turn `gt` with the kick angle that makes the design flight
+/// burn out at the flight-path angle `target` (degrees), to 0.01°.
+///
+/// The burnout angle `γ(κ)` falls as the kick `κ` grows (a larger kick
+/// starts the turn from a lower attitude, and gravity turns it further).
+/// From `gt.kick_angle_deg` the kick is doubled or halved until the
+/// target is bracketed within [`KICK_RANGE_DEG`], then found by the
+/// Illinois variant of regula falsi on `γ(κ) − target`; a design flight
+/// that fails (the vehicle turned over so far that it falls back, say)
+/// counts as one that burned out too shallow. Fails, naming the burnout
+/// angles the range reaches, when no kick in it meets the target.
+pub fn solve_kick(sc: &Scenario, gt: &GravityTurnSpec, target: f64) -> Result<GravityTurnSpec, FlyError> {
+    let with = |kick: f64| GravityTurnSpec { kick_angle_deg: kick, target_flight_path_deg: None, ..gt.clone() };
+    // the last failed design flight's error, for the report
+    let failure = std::cell::RefCell::new(String::new());
+    let miss = |kick: f64| -> Result<f64, FlyError> {
+        match design_flight(sc, &with(kick)) {
+            Ok((_, gamma)) => Ok(gamma - target),
+            // a vehicle that cannot lift off fails at any kick
+            Err(e @ FlyError::Guard { time, .. }) if time > 0.0 => {
+                *failure.borrow_mut() = e.to_string();
+                Ok(f64::NEG_INFINITY)
+            }
+            Err(e @ FlyError::Simulation { .. }) => {
+                *failure.borrow_mut() = e.to_string();
+                Ok(f64::NEG_INFINITY)
+            }
+            Err(e) => Err(e),
+        }
+    };
+    let (lo_limit, hi_limit) = KICK_RANGE_DEG;
+    let unmet = |kick: f64, m: f64| {
+        let reached = if m.is_finite() {
+            format!("burns out at {:.2}°", m + target)
+        } else {
+            format!("fails ({})", failure.borrow())
+        };
+        FlyError::Setup {
+            case: "design".into(),
+            message: format!(
+                "no kick angle from {lo_limit}° to {hi_limit}° meets guidance.gravity_turn.target_flight_path_deg = {target}°: with a kick of {kick}° the design flight {reached}{}",
+                if m > 0.0 {
+                    ", steeper than the target: the vehicle turns over too little (a high thrust-to-weight, or a short flight.duration)"
+                } else {
+                    ", shallower than the target: the vehicle turns over too far, or falls back (a low thrust-to-weight)"
+                }
+            ),
+        }
+    };
+    // bracket: (κ_a, m_a > 0) steeper than the target, (κ_b, m_b < 0) shallower
+    let mut k = gt.kick_angle_deg.clamp(lo_limit, hi_limit);
+    let mut m = miss(k)?;
+    if m.abs() < 0.01 {
+        return Ok(with(k));
+    }
+    let (mut a, mut b) = if m > 0.0 { ((k, m), (f64::NAN, f64::NAN)) } else { ((f64::NAN, f64::NAN), (k, m)) };
+    while a.0.is_nan() || b.0.is_nan() {
+        // a steeper flight asks a smaller kick, a shallower one a larger
+        let steeper = a.0.is_nan();
+        let next = if steeper { (k / 2.0).max(lo_limit) } else { (k * 2.0).min(hi_limit) };
+        if next == k {
+            return Err(unmet(k, m));
+        }
+        k = next;
+        m = miss(k)?;
+        if m.abs() < 0.01 {
+            return Ok(with(k));
+        }
+        if m > 0.0 { a = (k, m) } else { b = (k, m) }
+    }
+    // Illinois: regula falsi, halving the value kept at a stuck end
+    let mut stuck = 0i8;
+    for _ in 0..60 {
+        let k = if b.1.is_finite() { b.0 - b.1 * (b.0 - a.0) / (b.1 - a.1) } else { 0.5 * (a.0 + b.0) };
+        let m = miss(k)?;
+        if m.abs() < 0.01 || (b.0 - a.0).abs() < 1e-9 * k {
+            return Ok(with(k));
+        }
+        if m > 0.0 {
+            a = (k, m);
+            if stuck == 1 {
+                b.1 *= 0.5;
+            }
+            stuck = 1;
+        } else {
+            b = (k, m);
+            if stuck == -1 {
+                a.1 *= 0.5;
+            }
+            stuck = -1;
+        }
+    }
+    Err(unmet(b.0, b.1))
 }
 
 /// Where a flight computes its slosh loads.

@@ -238,6 +238,14 @@ pub struct GravityTurnSpec {
     /// Time over which the command blends from the kick's attitude to the
     /// air-relative velocity's, s.
     pub blend: f64,
+    /// Flight-path angle to burn out at, degrees above the local horizontal
+    /// at `flight.duration` (optional): the design flight then solves for
+    /// the kick angle that meets it, by shooting from `kick_angle_deg`
+    /// (`crate::run::steering`), so that a heavier, lighter or longer
+    /// vehicle turns over as far as its mission asks without a hand-tuned
+    /// kick.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_flight_path_deg: Option<f64>,
 }
 
 /// The pitch-rate programme: piecewise linear between break points.
@@ -677,6 +685,16 @@ impl Scenario {
             c.positive("guidance.gravity_turn.kick_start", gt.kick_start);
             c.positive("guidance.gravity_turn.kick_duration", gt.kick_duration);
             c.within("guidance.gravity_turn.kick_angle_deg", gt.kick_angle_deg, 0.0, 45.0);
+            if let Some(target) = gt.target_flight_path_deg {
+                c.within("guidance.gravity_turn.target_flight_path_deg", target, 1.0, 89.0);
+                if gt.kick_angle_deg <= 0.0 {
+                    c.fail(
+                        "guidance.gravity_turn.kick_angle_deg",
+                        "a positive first guess for the kick the target is met with",
+                        gt.kick_angle_deg,
+                    );
+                }
+            }
             c.positive("guidance.gravity_turn.blend", gt.blend);
             if gt.kick_start + gt.kick_duration + gt.blend >= f.duration {
                 c.fail(
