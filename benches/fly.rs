@@ -49,6 +49,14 @@ fn fly(c: &mut Criterion) {
     if let Ok(run) = fly_case(&coarse, &sc.cases[i], &st, &mut |_| {}) {
         println!("flight wind (0.5 s outputs, tol 1e-5): {} rhs evaluations", run.stats.rhs_evals);
     }
+    // the wind case through the model file derived at run time (`--model
+    // models/launcher.eom`: the tape evaluator), beside the compiled one
+    let derived = eom_flight::model::LauncherModel::derive(eom_flight::launcher::MODEL_TEXT, "models/launcher.eom")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let tape = Scenario { model: derived, ..sc.clone() };
+    g.bench_function("flight/wind_model_file", |b| {
+        b.iter(|| fly_case(black_box(&tape), &sc.cases[i], &st, &mut |_| {}).map(|r| r.rows.len()))
+    });
     g.finish();
     // one evaluation at a mid-flight state (t = 60 s of the wind case)
     let i = sc.cases.iter().position(|c| c.name == "elastic_wind").unwrap_or(0);

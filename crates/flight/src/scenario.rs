@@ -613,6 +613,23 @@ impl Scenario {
             c.non_negative(&k("flow"), t.flow);
             c.within(&k("damping_ratio"), t.damping_ratio, 0.0, 1.0);
             c.within(&k("bottom"), t.bottom, 0.0, v.length);
+            if t.bottom + t.height > v.length + 1e-9 {
+                c.fail(
+                    k("height"),
+                    format!("to end within vehicle.length = {} (bottom + height)", v.length),
+                    t.bottom + t.height,
+                );
+            }
+            // tanks side by side along the axis: none overlaps an earlier one
+            for (i, o) in v.tanks[..j].iter().enumerate() {
+                if t.bottom < o.bottom + o.height - 1e-9 && o.bottom < t.bottom + t.height - 1e-9 {
+                    c.fail(
+                        k("bottom"),
+                        format!("a tank clear of vehicle.tanks[{i}] ({} to {} m)", o.bottom, o.bottom + o.height),
+                        format!("{} to {} m", t.bottom, t.bottom + t.height),
+                    );
+                }
+            }
             let fill = t.liquid_mass / (t.density * std::f64::consts::PI * t.diameter * t.diameter / 4.0);
             if fill.is_finite() && t.height.is_finite() && fill > t.height {
                 c.fail(

@@ -158,37 +158,42 @@ fn compiled_and_derived_right_sides_agree_at_each_size() {
     }
 }
 
-/// The built-in model flown from its model file (`--model
-/// models/launcher.eom`) is the compiled flight: the wind case, whose
-/// steps the integrator chooses alike on both (the rounding of the two
-/// solves differs, 1e-16 relative), to 1e-9 of each quantity's scale.
-/// (An elastic case's 8.4 Hz mode holds Dormand–Prince at its stability
+/// Each compiled model flown from its model file (`--model`) is the
+/// compiled flight: the wind case of each example vehicle, whose steps
+/// the integrator chooses alike on both (the rounding of the two solves
+/// differs, 1e-16 relative), to 1e-9 of each quantity's scale. (An
+/// elastic case's 8.4 Hz mode holds Dormand–Prince at its stability
 /// limit, where a rounding difference flips a step's acceptance: the two
 /// flights then agree to the integrator's tolerance, not to rounding;
 /// the right sides above agree to rounding there too.)
 #[test]
-fn the_built_in_model_flown_from_its_file_is_the_compiled_flight() {
-    let compiled = scenario(PAPER_SCENARIO, None);
-    let tape = scenario(PAPER_SCENARIO, Some(&derive(2, 3, 2)));
-    let st = steering(&compiled).unwrap_or_else(|e| panic!("{e}"));
-    let case = compiled.cases.iter().find(|c| c.name == "wind").cloned().unwrap_or_else(|| panic!("case"));
-    let a = fly_case(&compiled, &case, &st, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
-    let b = fly_case(&tape, &case, &st, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(a.columns, b.columns);
-    assert_eq!(a.rows.len(), b.rows.len());
-    for name in [
-        "altitude_m",
-        "gamma_deg",
-        "theta_deg",
-        "q_radps",
-        "alpha_deg",
-        "delta_p_deg",
-        "sloshing_moment_pitch_nm",
-        "hinge_moment_pitch_nm",
-        "psi_z_1_2_deg",
-    ] {
-        let e = relative(&a.column(name), &b.column(name));
-        assert!(e < 1e-9, "{name}: {e:e}");
+fn each_compiled_model_flown_from_its_file_is_the_compiled_flight() {
+    for (text, (t, k, nb)) in [(PAPER_SCENARIO, (2, 3, 2)), (ONE_TANK, (1, 1, 1)), (THREE_TANK, (3, 2, 1))] {
+        let compiled = scenario(text, None);
+        let tape = scenario(text, Some(&derive(t, k, nb)));
+        // the design flight of each (the three-tank's solves for its kick)
+        let (sa, sb) = (steering(&compiled), steering(&tape));
+        let (sa, sb) = (sa.unwrap_or_else(|e| panic!("{e}")), sb.unwrap_or_else(|e| panic!("{e}")));
+        let case = compiled.cases.iter().find(|c| c.name == "wind").cloned().unwrap_or_else(|| panic!("case"));
+        let a = fly_case(&compiled, &case, &sa, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        let b = fly_case(&tape, &case, &sb, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(a.columns, b.columns);
+        assert_eq!(a.rows.len(), b.rows.len());
+        let last_slosh = format!("psi_z_{}_{}_deg", t - 1, k - 1);
+        for name in [
+            "altitude_m",
+            "gamma_deg",
+            "theta_deg",
+            "q_radps",
+            "alpha_deg",
+            "delta_p_deg",
+            "sloshing_moment_pitch_nm",
+            "hinge_moment_pitch_nm",
+            last_slosh.as_str(),
+        ] {
+            let e = relative(&a.column(name), &b.column(name));
+            assert!(e < 1e-9, "{t}×{k}×{nb}, {name}: {e:e}");
+        }
     }
 }
 

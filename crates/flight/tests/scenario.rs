@@ -152,3 +152,16 @@ fn the_paper_programme_is_a_valid_alternative() {
         .unwrap_or_else(|e| panic!("{e:?}"));
     assert_eq!(s.guidance.law, eom_flight::scenario::Law::PitchRateProgramme);
 }
+
+/// A tank that reaches past the nose, or overlaps another, is refused.
+#[test]
+fn tanks_lie_inside_the_vehicle_and_apart() {
+    says(
+        &edited("bottom = 10.0 ", "bottom = 17.0 "),
+        &["vehicle.tanks[1].height", "to end within vehicle.length = 22"],
+    );
+    says(
+        &edited("bottom = 10.0 ", "bottom = 9.0 "),
+        &["vehicle.tanks[1].bottom", "clear of vehicle.tanks[0] (2.2 to 9.7 m)", "found 9 to 14.5 m"],
+    );
+}
