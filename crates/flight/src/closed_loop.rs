@@ -46,6 +46,9 @@ pub struct Frozen {
     pub command: PitchCommand,
     /// Launch azimuth, rad from north toward east.
     pub azimuth: f64,
+    /// Bending modes a plane in use, `B` (the launcher model's; the
+    /// arrays below hold `B` values, zeros after them).
+    pub bending: usize,
     /// Mode shapes Φ_b at the thrust point (zero for a rigid case).
     pub shape_thrust: [f64; MAX_BENDING],
     /// Mode slopes Φ′_b at the thrust point, 1/m (zero for a rigid case).
@@ -141,7 +144,7 @@ pub fn closed_loop<T: RealField + Copy>(
     let gimbal = propulsion::Gimbal::new(x.delta[0], x.delta[1]);
     let [eta_y, eta_z] = bending_in_effect(f, x, &gimbal, &f_aero);
     let (mut e_y, mut e_z, mut s_y, mut s_z) = (T::zero(), T::zero(), T::zero(), T::zero());
-    for b in 0..MAX_BENDING {
+    for b in 0..f.bending {
         e_y += eta_y[b] * c(f.shape_thrust[b]);
         e_z += eta_z[b] * c(f.shape_thrust[b]);
         s_y += eta_y[b] * c(f.slope_thrust[b]);
@@ -154,7 +157,7 @@ pub fn closed_loop<T: RealField + Copy>(
     let moment = r_cp.cross(&f_aero) + r_e.cross(&f_eng);
     let axial_acceleration = (f_eng.x + f_aero.x) / c(f.mass);
     let (mut modal_y, mut modal_z) = ([T::zero(); MAX_BENDING], [T::zero(); MAX_BENDING]);
-    for b in 0..MAX_BENDING {
+    for b in 0..f.bending {
         modal_y[b] = f_eng.y * c(f.shape_thrust[b]) + f_aero.y * c(f.shape_cp[b]);
         modal_z[b] = f_eng.z * c(f.shape_thrust[b]) + f_aero.z * c(f.shape_cp[b]);
     }
@@ -219,10 +222,10 @@ pub fn bending_in_effect<T: RealField + Copy>(
         return eta;
     }
     let quasi = |b: usize| f.static_stiffness[b].map(|k| (b, k));
-    let qs = || (0..MAX_BENDING).filter_map(quasi);
+    let qs = || (0..f.bending).filter_map(quasi);
     // the dynamic modes' slope, and the engines' force there and at unit slope more
     let mut slope = [T::zero(); 2];
-    for b in (0..MAX_BENDING).filter(|&b| f.static_stiffness[b].is_none()) {
+    for b in (0..f.bending).filter(|&b| f.static_stiffness[b].is_none()) {
         for (p, s) in slope.iter_mut().enumerate() {
             *s += eta[p][b] * c(f.slope_thrust[b]);
         }

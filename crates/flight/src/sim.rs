@@ -150,6 +150,15 @@ struct Memo {
     kept: Option<(Looped, Values)>,
 }
 
+/// The buffers of an evaluation, kept between evaluations: the schedule
+/// at `t`, the model's values and its state.
+struct Work {
+    row: Row,
+    v: Values,
+    q: Vec<f64>,
+    w: Vec<f64>,
+}
+
 /// The flight of one case, as a first-order system.
 pub struct Flight {
     case: Case,
@@ -170,6 +179,7 @@ pub struct Flight {
     azimuth: f64,
     /// Kept by every evaluation once [`Flight::remember_evaluations`] asks.
     memo: Option<std::cell::RefCell<Box<Memo>>>,
+    work: std::cell::RefCell<Work>,
 }
 
 impl Flight {
@@ -202,6 +212,12 @@ impl Flight {
         let at =
             |f: &dyn Fn(&Mode) -> f64| -> [f64; MAX_BENDING] { std::array::from_fn(|b| modes.get(b).map_or(0.0, f)) };
         let fixed_point_shapes = [at(&|m| m.shape(x_e)), at(&|m| m.slope(x_e)), at(&|m| m.shape(x_cp))];
+        let work = std::cell::RefCell::new(Work {
+            row: vec![Rated::default(); schedule.width()],
+            v: Values::zeros(sh),
+            q: Vec::with_capacity(sh.nq),
+            w: Vec::with_capacity(sh.nv),
+        });
         Ok(Flight {
             case: case.clone(),
             model,
@@ -216,6 +232,7 @@ impl Flight {
             quasi_static,
             azimuth: sc.site.azimuth_deg.to_radians(),
             memo: None,
+            work,
         })
     }
 
@@ -277,21 +294,24 @@ impl Flight {
         slosh_loads: bool,
     ) -> Result<Diagnostics, EvalError> {
         let mut d = Diagnostics::default();
-        let looped = self.looped(t, x, &mut d)?;
-        let Looped { s, lp, g_ned } = &looped;
+        // the buffers of every evaluation, kept between them (allocating
+        // them each time was 8 % of an evaluation)
+        let mut work = self.work.borrow_mut();
+        let Work { row, v, q: qv, w: wv } = &mut *work;
+        let (lp, g_ned) = self.looped_into(t, x, &mut d, row)?;
         let sh = self.shape();
         let (nq, nv) = (sh.nq, sh.nv);
         // model parameters, rates and inputs
-        let mut v = self.parameters(s, d.axial_acceleration.max(1.0));
-        self.inputs_into(lp, g_ned, &mut v.u);
-        let (qv, wv) = self.model_state_with(x, lp);
+        self.parameters_into(row, d.axial_acceleration.max(1.0), v);
+        self.inputs_into(&lp, &g_ned, &mut v.u);
+        self.model_state_into(x, &lp, qv, wv);
         let (rates, rest) = dx.split_at_mut(nq);
-        self.model.equations().accelerations(t, &qv, &wv, &v, &self.locked, rates, &mut rest[..nv])?;
+        self.model.equations().accelerations(t, qv, wv, v, &self.locked, rates, &mut rest[..nv])?;
         let (dp, di) = (sh.delta_p(), sh.integral());
         dx[dp..dp + 2].copy_from_slice(&lp.delta_rate);
         dx[di..di + 2].copy_from_slice(&lp.integral_rate);
         if slosh_loads {
-            d.slosh = self.loads(x, &dx[nq..nq + nv], s, lp, &v, g_ned);
+            d.slosh = self.loads(x, &dx[nq..nq + nv], row, &lp, v, &g_ned);
         }
         if let Some(memo) = &self.memo
             && x.len() == sh.nx()
@@ -300,7 +320,16 @@ impl Flight {
             m.t = t;
             m.x.clear();
             m.x.extend_from_slice(x);
-            m.kept = Some((looped, v));
+            match &mut m.kept {
+                Some((l, mv)) => {
+                    l.s.clone_from(row);
+                    (l.lp, l.g_ned) = (lp, g_ned);
+                    mv.p.clone_from(&v.p);
+                    mv.r.clone_from(&v.r);
+                    mv.u.clone_from(&v.u);
+                }
+                None => m.kept = Some((Looped { s: row.clone(), lp, g_ned }, v.clone())),
+            }
         }
         Ok(d)
     }
@@ -361,13 +390,27 @@ impl Flight {
     /// evaluation ([`Flight::evaluate_with`]), which had it in its body.
     #[inline(always)]
     fn looped(&self, t: f64, x: &[f64], d: &mut Diagnostics) -> Result<Looped, EvalError> {
+        let mut s: Row = vec![Rated::default(); self.schedule.width()];
+        let (lp, g_ned) = self.looped_into(t, x, d, &mut s)?;
+        Ok(Looped { s, lp, g_ned })
+    }
+
+    /// [`Flight::looped`] with the schedule at `t` written into `s` (of
+    /// [`Schedule::width`]), the loop's output and gravity returned.
+    #[inline(always)]
+    fn looped_into(
+        &self,
+        t: f64,
+        x: &[f64],
+        d: &mut Diagnostics,
+        s: &mut [Rated],
+    ) -> Result<(LoopOutput<f64>, Vector3<f64>), EvalError> {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(EvalError::NonFinite { what: "state".into() });
         }
-        let mut s: Row = vec![Rated::default(); self.schedule.width()];
-        self.schedule.at_into(t, &mut s);
+        self.schedule.at_into(t, s);
         d.mass = s[q::TOTAL].value;
-        let (frozen, g_ned) = self.frozen(t, x, &s);
+        let (frozen, g_ned) = self.frozen(t, x, s);
         let lp = closed_loop(&self.sc, &frozen, &self.loop_state(x), None);
         if lp.eta_y.iter().chain(&lp.eta_z).any(|v| !v.is_finite()) {
             return Err(EvalError::Callback(
@@ -388,7 +431,7 @@ impl Flight {
         d.delta_cmd = lp.delta_cmd;
         d.delta_rate = lp.delta_rate;
         d.axial_acceleration = lp.axial_acceleration;
-        Ok(Looped { s, lp, g_ned })
+        Ok((lp, g_ned))
     }
 
     /// The slosh loads at state `x` with the accelerations `acc` (the
@@ -467,6 +510,7 @@ impl Flight {
             thrust: propulsion::thrust(pr, air.pressure),
             command: PitchCommand::default(),
             azimuth: self.azimuth,
+            bending: sh.bending,
             shape_thrust: [0.0; MAX_BENDING],
             slope_thrust: [0.0; MAX_BENDING],
             shape_cp: [0.0; MAX_BENDING],
@@ -544,12 +588,24 @@ impl Flight {
     /// [`Flight::model_state`] with the bending coordinates in effect in
     /// the loop's output `lp` (the quasi-static modes' deflection).
     fn model_state_with(&self, x: &[f64], lp: &LoopOutput<f64>) -> (Vec<f64>, Vec<f64>) {
+        let (mut qv, mut wv) = (Vec::new(), Vec::new());
+        self.model_state_into(x, lp, &mut qv, &mut wv);
+        (qv, wv)
+    }
+
+    /// [`Flight::model_state_with`] into `qv` and `wv`.
+    fn model_state_into(&self, x: &[f64], lp: &LoopOutput<f64>, qv: &mut Vec<f64>, wv: &mut Vec<f64>) {
         let sh = self.shape();
-        let (mut qv, wv) = self.model_state(x);
+        let e0 = sh.e0;
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]));
+        qv.clear();
+        qv.extend_from_slice(&x[..sh.nq]);
+        qv[e0..e0 + 4].copy_from_slice(&[att.w, att.i, att.j, att.k]);
+        wv.clear();
+        wv.extend_from_slice(&x[sh.nq..sh.nq + sh.nv]);
         let nb = sh.bending;
         qv[sh.eta_y..sh.eta_y + nb].copy_from_slice(&lp.eta_y[..nb]);
         qv[sh.eta_z..sh.eta_z + nb].copy_from_slice(&lp.eta_z[..nb]);
-        (qv, wv)
     }
 
     /// The bending modes treated quasi-statically (by mode index).
@@ -568,9 +624,16 @@ impl Flight {
     /// with the slosh damping `c = 2 ζ ms L² ω`, `ω = √(a/L)` at axial
     /// specific force `a`.
     pub fn parameters(&self, s: &[Rated], axial: f64) -> Values {
+        let mut v = Values::zeros(self.shape());
+        self.parameters_into(s, axial, &mut v);
+        v
+    }
+
+    /// [`Flight::parameters`] into `v` (in the model's sizes); its inputs
+    /// are left as they are.
+    fn parameters_into(&self, s: &[Rated], axial: f64, v: &mut Values) {
         let sc = &self.sc;
         let sh = self.shape();
-        let mut v = Values::zeros(sh);
         let put = |v: &mut Values, r: &crate::model::contract::Rated, n: usize, x: Rated| {
             v.p[r.value + n] = x.value;
             let at = r.rate + n * r.rates;
@@ -580,7 +643,7 @@ impl Flight {
             }
         };
         for (r, i) in sh.rigid.iter().zip([q::RIGID, q::IXX, q::IYY, q::IYY]) {
-            put(&mut v, r, 0, s[i]);
+            put(v, r, 0, s[i]);
         }
         let nb = sh.bending;
         for j in 0..sh.tanks {
@@ -589,7 +652,7 @@ impl Flight {
                 let n = sh.bob(j, k);
                 let (ms, l) = (s[i], s[i + 1]);
                 for (r, x) in sh.pendulum.iter().zip([s[i], s[i + 1], s[i + 2]]) {
-                    put(&mut v, r, n, x);
+                    put(v, r, n, x);
                 }
                 let omega = (axial / l.value).sqrt();
                 v.p[sh.cs + n] = 2.0 * sc.vehicle.tanks[j].damping_ratio * ms.value * l.value * l.value * omega;
@@ -608,7 +671,6 @@ impl Flight {
             v.p[sh.modal[1] + b] = omega;
             v.p[sh.modal[2] + b] = sc.bending.damping_ratio;
         }
-        v
     }
 
     /// Every symbol value of the launcher model at `(t, x)` of this flight,
