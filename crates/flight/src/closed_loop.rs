@@ -139,7 +139,7 @@ pub fn closed_loop<T: RealField + Copy>(
     let air_data = aerodynamics::air_data(&(x.velocity - wind_body), &f.air);
     let a = &sc.aerodynamics;
     let f_aero = aerodynamics::force(a, &air_data);
-    let r_cp = Vector3::new(c(a.center_of_pressure - f.x_cm), T::zero(), T::zero());
+    let r_cp = Vector3::new(aerodynamics::center_of_pressure(a, air_data.mach) - c(f.x_cm), T::zero(), T::zero());
     let pr = &sc.propulsion;
     let gimbal = propulsion::Gimbal::new(x.delta[0], x.delta[1]);
     let [eta_y, eta_z] = bending_in_effect(f, x, &gimbal, &f_aero);

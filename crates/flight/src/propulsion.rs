@@ -12,7 +12,7 @@
 //! nose-right (+r) moment. The moment about the model's origin is
 //! `r_E × F` with `r_E = (X_E − X_cm, e_y, e_z)`.
 
-use crate::scenario::Propulsion;
+use crate::scenario::{Propulsion, ThrustCurve};
 use nalgebra::{RealField, Vector3};
 
 /// Thrust of each engine, N.
@@ -24,11 +24,18 @@ pub struct Thrust {
     pub control: f64,
 }
 
-/// The engines' thrust at ambient pressure `pressure`, Pa.
-pub fn thrust(p: &Propulsion, pressure: f64) -> Thrust {
+/// The engines' thrust at time `t` (s) and ambient pressure `pressure`
+/// (Pa): each engine's vacuum thrust (its curve at `t`, or its constant)
+/// less `pressure` times its exit area, and not below zero (an engine
+/// shut down, or over-expanded at sea level, pushes nothing).
+pub fn thrust(p: &Propulsion, t: f64, pressure: f64) -> Thrust {
+    let vacuum = |constant: f64, curve: &Option<ThrustCurve>| match curve {
+        Some(c) => crate::table::interp(&c.times, &c.vacuum_thrust, t),
+        None => constant,
+    };
     Thrust {
-        main: p.main.vacuum_thrust - pressure * p.main.exit_area,
-        control: p.control.vacuum_thrust - pressure * p.control.exit_area,
+        main: (vacuum(p.main.vacuum_thrust, &p.main.thrust_curve) - pressure * p.main.exit_area).max(0.0),
+        control: (vacuum(p.control.vacuum_thrust, &p.control.thrust_curve) - pressure * p.control.exit_area).max(0.0),
     }
 }
 
@@ -100,17 +107,28 @@ mod tests {
         use crate::scenario::{ControlEngine, MainEngine};
         let p = Propulsion {
             position: 0.5,
-            main: MainEngine { vacuum_thrust: 340e3, exit_area: 0.25 },
+            main: MainEngine { vacuum_thrust: 340e3, exit_area: 0.25, thrust_curve: None },
             control: ControlEngine {
                 vacuum_thrust: 60e3,
                 exit_area: 0.05,
+                thrust_curve: None,
                 max_angle_deg: 10.0,
                 max_rate_deg: 20.0,
                 time_constant: 0.05,
             },
         };
-        let t = thrust(&p, 101_325.0);
+        let t = thrust(&p, 5.0, 101_325.0);
         assert!((t.main - (340e3 - 25_331.25)).abs() < 1e-9 && (t.control - (60e3 - 5066.25)).abs() < 1e-9);
-        assert_eq!(thrust(&p, 0.0), Thrust { main: 340e3, control: 60e3 });
+        assert_eq!(thrust(&p, 5.0, 0.0), Thrust { main: 340e3, control: 60e3 });
+        // a curve: a 1 s rise, a plateau, a shutdown at 110 s
+        let mut p = p;
+        p.main.thrust_curve =
+            Some(ThrustCurve { times: vec![0.0, 1.0, 109.0, 110.0], vacuum_thrust: vec![0.0, 3.4e5, 3.4e5, 0.0] });
+        assert_eq!(thrust(&p, 0.25, 0.0).main, 0.85e5);
+        assert_eq!(thrust(&p, 50.0, 0.0).main, 3.4e5);
+        assert_eq!(thrust(&p, 109.5, 0.0).main, 1.7e5);
+        // past the shutdown, nothing, whatever the ambient pressure
+        assert_eq!(thrust(&p, 115.0, 0.0).main, 0.0);
+        assert_eq!(thrust(&p, 115.0, 5000.0).main, 0.0);
     }
 }

@@ -137,20 +137,39 @@ pub struct VehicleSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MainEngine {
-    /// Vacuum thrust, N.
+    /// Vacuum thrust, N (when no `thrust_curve` is given).
     pub vacuum_thrust: f64,
     /// Nozzle exit area, m² (thrust = vacuum thrust − p_ambient · area).
     pub exit_area: f64,
+    /// Vacuum thrust against time (optional; replaces `vacuum_thrust`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_curve: Option<ThrustCurve>,
+}
+
+/// An engine's vacuum thrust against time, linear between the points and
+/// holding the end values beyond them (a curve that ends at 0 N is a
+/// shutdown). The tanks' flows stay the scenario's: the curve changes the
+/// force, not the mass.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrustCurve {
+    /// Times from lift-off, s, increasing.
+    pub times: Vec<f64>,
+    /// Vacuum thrust at those times, N, not negative.
+    pub vacuum_thrust: Vec<f64>,
 }
 
 /// The control engine: thrust F2 gimballed by a pitch and a yaw angle.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControlEngine {
-    /// Vacuum thrust, N.
+    /// Vacuum thrust, N (when no `thrust_curve` is given).
     pub vacuum_thrust: f64,
     /// Nozzle exit area, m².
     pub exit_area: f64,
+    /// Vacuum thrust against time (optional; replaces `vacuum_thrust`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_curve: Option<ThrustCurve>,
     /// Gimbal angle limit, degrees.
     pub max_angle_deg: f64,
     /// Gimbal rate limit, degrees/s.
@@ -181,10 +200,18 @@ pub struct Aerodynamics {
     pub mach: Vec<f64>,
     /// Axial-force coefficient at those Mach numbers.
     pub axial_coefficient: Vec<f64>,
-    /// Normal-force slope C_Nα, 1/rad.
+    /// Normal-force slope C_Nα, 1/rad (when no `normal_slope_by_mach`).
     pub normal_slope: f64,
-    /// `X` of the centre of pressure, m.
+    /// `X` of the centre of pressure, m (when no
+    /// `center_of_pressure_by_mach`).
     pub center_of_pressure: f64,
+    /// C_Nα at the Mach numbers of `mach`, 1/rad (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal_slope_by_mach: Option<Vec<f64>>,
+    /// `X` of the centre of pressure at the Mach numbers of `mach`, m
+    /// (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center_of_pressure_by_mach: Option<Vec<f64>>,
 }
 
 /// Bending modes: free–free uniform-beam shapes along the vehicle, the same
@@ -652,6 +679,18 @@ impl Scenario {
         let p = &self.propulsion;
         c.within("propulsion.position", p.position, 0.0, v.length);
         c.positive("propulsion.main.vacuum_thrust", p.main.vacuum_thrust);
+        for (key, curve) in [
+            ("propulsion.main.thrust_curve", &p.main.thrust_curve),
+            ("propulsion.control.thrust_curve", &p.control.thrust_curve),
+        ] {
+            let Some(curve) = curve else { continue };
+            c.increasing(&format!("{key}.times"), &curve.times);
+            let n = curve.times.len();
+            c.same_length(&format!("{key}.vacuum_thrust"), &curve.vacuum_thrust, &format!("{key}.times"), n);
+            for (i, f) in curve.vacuum_thrust.iter().enumerate() {
+                c.non_negative(&format!("{key}.vacuum_thrust[{i}]"), *f);
+            }
+        }
         c.non_negative("propulsion.main.exit_area", p.main.exit_area);
         c.positive("propulsion.control.vacuum_thrust", p.control.vacuum_thrust);
         c.non_negative("propulsion.control.exit_area", p.control.exit_area);
@@ -664,6 +703,18 @@ impl Scenario {
         c.same_length("aerodynamics.axial_coefficient", &a.axial_coefficient, "aerodynamics.mach", a.mach.len());
         c.non_negative("aerodynamics.normal_slope", a.normal_slope);
         c.within("aerodynamics.center_of_pressure", a.center_of_pressure, 0.0, v.length);
+        if let Some(t) = &a.normal_slope_by_mach {
+            c.same_length("aerodynamics.normal_slope_by_mach", t, "aerodynamics.mach", a.mach.len());
+            for (i, x) in t.iter().enumerate() {
+                c.non_negative(&format!("aerodynamics.normal_slope_by_mach[{i}]"), *x);
+            }
+        }
+        if let Some(t) = &a.center_of_pressure_by_mach {
+            c.same_length("aerodynamics.center_of_pressure_by_mach", t, "aerodynamics.mach", a.mach.len());
+            for (i, x) in t.iter().enumerate() {
+                c.within(&format!("aerodynamics.center_of_pressure_by_mach[{i}]"), *x, 0.0, v.length);
+            }
+        }
         let b = &self.bending;
         if b.frequencies_hz.len() != shape.bending {
             c.fail(

@@ -173,6 +173,9 @@ pub struct Flight {
     /// Mode shapes and slopes at the thrust point and the shapes at the
     /// centre of pressure (fixed points of the structure): [`Frozen`]'s.
     fixed_point_shapes: [[f64; MAX_BENDING]; 3],
+    /// The bending modes' shapes along the vehicle (for the centre of
+    /// pressure's, when it moves with Mach).
+    modes: Vec<Mode>,
     sc: Scenario,
     locked: Vec<bool>,
     quasi_static: [bool; MAX_BENDING],
@@ -227,6 +230,7 @@ impl Flight {
             steering,
             hinge_shapes,
             fixed_point_shapes,
+            modes,
             sc: sc.clone(),
             locked,
             quasi_static,
@@ -507,7 +511,7 @@ impl Flight {
             air,
             wind_ned,
             earth: self.earth,
-            thrust: propulsion::thrust(pr, air.pressure),
+            thrust: propulsion::thrust(pr, t, air.pressure),
             command: PitchCommand::default(),
             azimuth: self.azimuth,
             bending: sh.bending,
@@ -528,6 +532,16 @@ impl Flight {
         }
         let att = UnitQuaternion::from_quaternion(Quaternion::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]));
         let v_air_ned = att.transform_vector(&Vector3::new(x[u], x[u + 1], x[u + 2])) - wind_ned;
+        if self.case.elasticity && self.sc.aerodynamics.center_of_pressure_by_mach.is_some() {
+            // the centre of pressure moves with Mach: the modes' shapes there
+            // at this point's Mach (held, as the other shapes, in the
+            // frozen-time linearization)
+            let x_cp =
+                crate::aerodynamics::center_of_pressure(&self.sc.aerodynamics, v_air_ned.norm() / air.speed_of_sound);
+            for (b, m) in self.modes.iter().enumerate() {
+                f.shape_cp[b] = m.shape(x_cp);
+            }
+        }
         f.command = self.steering.command(t, &v_air_ned, g_ned.norm(), self.azimuth);
         (f, g_ned)
     }

@@ -165,3 +165,27 @@ fn tanks_lie_inside_the_vehicle_and_apart() {
         &["vehicle.tanks[1].bottom", "clear of vehicle.tanks[0] (2.2 to 9.7 m)", "found 9 to 14.5 m"],
     );
 }
+
+/// Tables are checked: lengths against their abscissae, abscissae
+/// increasing, values in range, each with its key.
+#[test]
+fn vehicle_tables_are_checked() {
+    says(
+        &edited(
+            "vacuum_thrust = 340.0e3 # N, assumed\n",
+            "vacuum_thrust = 340.0e3\nthrust_curve = { times = [0.0, 2.0, 1.0], vacuum_thrust = [1.0, -2.0] }\n",
+        ),
+        &[
+            "`propulsion.main.thrust_curve.times[2]`: expected a value above the previous one",
+            "`propulsion.main.thrust_curve.vacuum_thrust`: expected 3 values",
+            "propulsion.main.thrust_curve.vacuum_thrust[1]",
+        ],
+    );
+    says(
+        &edited(
+            "normal_slope = 3.0 ",
+            "normal_slope_by_mach = [1.0, 2.0]\ncenter_of_pressure_by_mach = [40.0]\nnormal_slope = 3.0 ",
+        ),
+        &["aerodynamics.normal_slope_by_mach", "aerodynamics.center_of_pressure_by_mach", "[0, 22]"],
+    );
+}

@@ -1,0 +1,160 @@
+//! The vehicle data as tables: a table equal to today's constant flies
+//! today's flight exactly, and a table that is not constant acts as
+//! written (a shutdown leaves drag alone on the axis; the normal-force
+//! slope and the centre of pressure follow Mach).
+
+use eom_flight::PAPER_SCENARIO;
+use eom_flight::history::CaseRun;
+use eom_flight::run::{fly_case, steering};
+use eom_flight::scenario::Scenario;
+use eom_flight::table::interp;
+
+fn scenario(edits: &[(&str, &str)]) -> Scenario {
+    let mut s = PAPER_SCENARIO.to_string();
+    for (from, to) in edits {
+        assert!(s.contains(from), "the scenario has no `{from}`");
+        s = s.replacen(from, to, 1);
+    }
+    Scenario::from_toml(&s).unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+fn fly(sc: &Scenario, case: &str) -> CaseRun {
+    let st = steering(sc).unwrap_or_else(|e| panic!("{e}"));
+    let c = sc.cases.iter().find(|c| c.name == case).cloned().unwrap_or_else(|| panic!("no case {case}"));
+    fly_case(sc, &c, &st, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"))
+}
+
+const MAIN: &str = "vacuum_thrust = 340.0e3 # N, assumed\n";
+const MACH: &str = "mach = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.1, 1.2, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]\n";
+
+/// Thrust curves equal to the constant thrusts, and Mach tables equal to
+/// the constant slope and centre of pressure: every output of the wind
+/// case with bending, bit for bit (a linear table of equal values
+/// interpolates to exactly that value).
+#[test]
+fn tables_equal_to_the_constants_fly_the_same_flight() {
+    let base = scenario(&[]);
+    let tables = scenario(&[
+        (
+            MAIN,
+            "vacuum_thrust = 1.0\nthrust_curve = { times = [0.0, 60.0, 120.0], vacuum_thrust = [340.0e3, 340.0e3, 340.0e3] }\n",
+        ),
+        (
+            "vacuum_thrust = 60.0e3  # N",
+            "thrust_curve = { times = [0.0, 120.0], vacuum_thrust = [60.0e3, 60.0e3] }\nvacuum_thrust = 1.0 # N",
+        ),
+        (
+            MACH,
+            &format!(
+                "{MACH}normal_slope_by_mach = [{}]\ncenter_of_pressure_by_mach = [{}]\n",
+                ["3.0"; 17].join(", "),
+                ["12.1"; 17].join(", ")
+            ),
+        ),
+    ]);
+    for case in ["wind", "elastic_wind"] {
+        let (a, b) = (fly(&base, case), fly(&tables, case));
+        assert_eq!(a.rows, b.rows, "case {case}");
+    }
+}
+
+/// A main engine shut down at 100 s: from then on its thrust is zero and
+/// the axial specific force is the control engine's thrust less the drag,
+/// `(F₂ cos δp cos δy − q̄ S C_A(M)) / m`, from the flight's own columns;
+/// the burnout speed falls short of the full burn's.
+#[test]
+fn a_shutdown_in_the_thrust_curve_leaves_the_axis_to_drag() {
+    let curve = "thrust_curve = { times = [0.0, 99.5, 100.0], vacuum_thrust = [340.0e3, 340.0e3, 0.0] }\n";
+    let sc = scenario(&[(MAIN, &format!("{MAIN}{curve}"))]);
+    let run = fly(&sc, "nominal");
+    let full = fly(&scenario(&[]), "nominal");
+    let col = |name: &str| run.column(name);
+    let (t, main, control, qbar, mach, mass, axial) = (
+        col("t_s"),
+        col("thrust_main_n"),
+        col("thrust_control_n"),
+        col("qbar_pa"),
+        col("mach"),
+        col("mass_kg"),
+        col("axial_acceleration_mps2"),
+    );
+    let (dp, dy) = (col("delta_p_deg"), col("delta_y_deg"));
+    let a = &sc.aerodynamics;
+    let mut checked = 0;
+    for i in 0..t.len() {
+        if t[i] < 100.0 {
+            continue;
+        }
+        assert_eq!(main[i], 0.0, "t {}", t[i]);
+        let drag = qbar[i] * a.reference_area * interp(&a.mach, &a.axial_coefficient, mach[i]);
+        let push = control[i] * dp[i].to_radians().cos() * dy[i].to_radians().cos();
+        let expected = (push - drag) / mass[i];
+        assert!((axial[i] - expected).abs() < 1e-9 * expected.abs().max(1.0), "t {}: {} vs {expected}", t[i], axial[i]);
+        checked += 1;
+    }
+    assert!(checked > 300, "{checked} outputs after the shutdown");
+    let speed = |r: &CaseRun| {
+        let v = [r.column("v_north_mps"), r.column("v_east_mps"), r.column("v_down_mps")];
+        let n = v[0].len() - 1;
+        (v[0][n].powi(2) + v[1][n].powi(2) + v[2][n].powi(2)).sqrt()
+    };
+    assert!(speed(&run) < speed(&full) - 50.0, "{} vs {}", speed(&run), speed(&full));
+}
+
+/// A normal-force slope halved and a centre of pressure moved aft above
+/// Mach 1, at a state of the wind case at 80 s (Mach 2, angle of attack
+/// from the wind): the loop's force and moment differ from the constant
+/// vehicle's by the aerodynamic force's change alone, `ΔF_z = −q̄ S
+/// (C_Nα(M) − C_Nα) α` and `ΔM_y = −(X_cp(M) − X_cm) F_z′ + (X_cp − X_cm)
+/// F_z` (the moment of a force along z at a station on the axis); below
+/// Mach 0.75 the two vehicles fly alike, bit for bit (the tables part at
+/// 0.8; the integrator's last step before that crossing already sees it
+/// in its dense output).
+#[test]
+fn the_mach_tables_act_where_the_mach_number_is() {
+    let n = 17;
+    let slope: Vec<&str> = (0..n).map(|i| if i < 5 { "3.0" } else { "1.5" }).collect();
+    let cp: Vec<&str> = (0..n).map(|i| if i < 5 { "12.1" } else { "10.0" }).collect();
+    let sc = scenario(&[(
+        MACH,
+        &format!(
+            "{MACH}normal_slope_by_mach = [{}]\ncenter_of_pressure_by_mach = [{}]\n",
+            slope.join(", "),
+            cp.join(", ")
+        ),
+    )]);
+    let base = scenario(&[]);
+    let a = &sc.aerodynamics;
+    assert_eq!(eom_flight::aerodynamics::normal_slope(a, 0.9f64), 3.0 - 1.5 * 0.5);
+    // alike below Mach 0.75, apart above
+    let (run, run0) = (fly(&sc, "wind"), fly(&base, "wind"));
+    let m = run.column("mach");
+    let first = m.iter().position(|&x| x > 0.75).unwrap_or(m.len());
+    assert!(first > 100, "Mach 0.75 at output {first}");
+    for name in ["alpha_deg", "q_radps", "altitude_m", "delta_p_deg"] {
+        let (a, b) = (run.column(name), run0.column(name));
+        let same = a[..first].iter().zip(&b[..first]).all(|(x, y)| x == y);
+        assert!(same, "{name} differs below Mach 0.75");
+        assert!(a[first..].iter().zip(&b[first..]).any(|(x, y)| x != y), "{name} the same above Mach 0.8");
+    }
+    // the loop at one state, both vehicles
+    let (flight0, x) = eom_flight::run::state_at(&base, "wind", 80.0).unwrap_or_else(|e| panic!("{e}"));
+    let case = base.cases.iter().find(|c| c.name == "wind").cloned().unwrap_or_else(|| panic!("wind"));
+    let flight = eom_flight::sim::Flight::new(&sc, &case, steering(&base).unwrap_or_else(|e| panic!("{e}")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let at = |f: &eom_flight::sim::Flight, sc: &Scenario| {
+        let s = f.schedule().at(80.0);
+        let (frozen, _) = f.frozen(80.0, &x, &s);
+        (eom_flight::closed_loop::closed_loop(sc, &frozen, &f.loop_state(&x), None), frozen.x_cm)
+    };
+    let ((l0, x_cm), (l1, _)) = (at(&flight0, &base), at(&flight, &sc));
+    let d = l0.air_data;
+    assert!(d.mach > 1.5 && d.alpha.abs() > 1e-3, "Mach {}, α {}", d.mach, d.alpha);
+    let qs = d.qbar * a.reference_area;
+    let (fz0, fz1) = (-qs * 3.0 * d.alpha, -qs * 1.5 * d.alpha);
+    let dfz = l1.force.z - l0.force.z;
+    assert!((dfz - (fz1 - fz0)).abs() < 1e-9 * fz0.abs(), "ΔF_z {dfz} vs {}", fz1 - fz0);
+    let dmy = l1.moment.y - l0.moment.y;
+    let expected = -(10.0 - x_cm) * fz1 + (12.1 - x_cm) * fz0;
+    assert!((dmy - expected).abs() < 1e-9 * expected.abs(), "ΔM_y {dmy} vs {expected}");
+}
