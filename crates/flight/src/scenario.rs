@@ -219,10 +219,40 @@ pub struct Aerodynamics {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Bending {
-    /// Natural frequencies, Hz, increasing (the compiled model has two).
+    /// Natural frequencies, Hz, increasing: one per bending mode of the
+    /// launcher model.
     pub frequencies_hz: Vec<f64>,
-    /// Modal damping ratio.
+    /// Modal damping ratio (of every mode without its own).
     pub damping_ratio: f64,
+    /// Mode shapes from a structural model (optional; without them, the
+    /// uniform free–free beam's): one table per mode, in the order of
+    /// `frequencies_hz`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<Vec<ModeTable>>,
+}
+
+/// One bending mode of a structural model: its shape and slope at stations
+/// along the vehicle (interpolated by cubic Hermite polynomials,
+/// `crate::vehicle::beam::Mode::table`), and optionally its generalized
+/// mass and damping ratio.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModeTable {
+    /// Stations `X`, m from the aft end, increasing, from 0 to the
+    /// vehicle's length.
+    pub stations: Vec<f64>,
+    /// Lateral displacement per unit modal coordinate at the stations, m/m.
+    pub shape: Vec<f64>,
+    /// Its slope `dφ/dX` at the stations, 1/m.
+    pub slope: Vec<f64>,
+    /// Generalized mass `∫ φ² dm` of the whole vehicle, kg (optional:
+    /// without it, the vehicle's mass along the flight, the uniform beam's
+    /// with its shapes normalized to `∫ φ² dX = ℓ`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generalized_mass: Option<f64>,
+    /// Damping ratio (optional: `bending.damping_ratio`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<f64>,
 }
 
 /// Which guidance law flies the ascent (see [`crate::guidance`]).
@@ -728,6 +758,50 @@ impl Scenario {
             c.positive(&format!("bending.frequencies_hz[{i}]"), *x);
         }
         c.within("bending.damping_ratio", b.damping_ratio, 0.0, 1.0);
+        if let Some(modes) = &b.modes {
+            if modes.len() != b.frequencies_hz.len() {
+                c.fail(
+                    "bending.modes",
+                    format!("{} mode tables, one per entry of bending.frequencies_hz", b.frequencies_hz.len()),
+                    format!("{} tables", modes.len()),
+                );
+            }
+            for (i, m) in modes.iter().enumerate() {
+                let k = |f: &str| format!("bending.modes[{i}].{f}");
+                c.increasing(&k("stations"), &m.stations);
+                if m.stations.len() < 2 {
+                    c.fail(k("stations"), "at least two stations", m.stations.len());
+                }
+                if let (Some(&first), Some(&last)) = (m.stations.first(), m.stations.last())
+                    && (first > 1e-9 || last < v.length - 1e-9)
+                {
+                    c.fail(
+                        k("stations"),
+                        format!("stations from 0 to vehicle.length = {} m (the whole vehicle)", v.length),
+                        format!("{first} to {last} m"),
+                    );
+                }
+                c.same_length(&k("shape"), &m.shape, &k("stations"), m.stations.len());
+                c.same_length(&k("slope"), &m.slope, &k("stations"), m.stations.len());
+                for (n, x) in m.shape.iter().chain(&m.slope).enumerate() {
+                    let key = if n < m.shape.len() {
+                        k(&format!("shape[{n}]"))
+                    } else {
+                        k(&format!("slope[{}]", n - m.shape.len()))
+                    };
+                    c.finite(&key, *x);
+                }
+                if m.shape.iter().all(|x| *x == 0.0) {
+                    c.fail(k("shape"), "a shape that is not zero everywhere", "all zeros");
+                }
+                if let Some(g) = m.generalized_mass {
+                    c.positive(&k("generalized_mass"), g);
+                }
+                if let Some(z) = m.damping_ratio {
+                    c.within(&k("damping_ratio"), z, 0.0, 1.0);
+                }
+            }
+        }
         let w = &self.wind;
         if w.profile.is_empty() {
             c.fail("wind.profile", "at least one point", "an empty table");

@@ -206,7 +206,12 @@ impl Flight {
             })
             .collect();
         let wind = if case.wind { sc.wind.clone() } else { Wind::default() };
-        let modes: Vec<Mode> = (0..nb).map(|i| Mode::free_free(i, sc.vehicle.length)).collect();
+        let modes: Vec<Mode> = (0..nb)
+            .map(|i| match sc.bending.modes.as_ref().and_then(|t| t.get(i)) {
+                Some(t) => Mode::table(t.stations.clone(), t.shape.clone(), t.slope.clone()),
+                None => Mode::free_free(i, sc.vehicle.length),
+            })
+            .collect();
         let hinges: Vec<usize> =
             (0..sh.tanks).flat_map(|j| (0..sh.modes).map(move |k| (j, k))).map(|(j, k)| schedule.slosh(j, k)).collect();
         let hinge_shapes =
@@ -628,10 +633,11 @@ impl Flight {
     }
 
     /// Generalized mass, kg, and frequency, rad/s, of bending mode `b` with
-    /// the schedule `s`: a uniform beam's modal mass with ∫φ² dX = ℓ is the
-    /// whole mass.
+    /// the schedule `s`: a mode table's mass, or the whole mass (a uniform
+    /// beam's modal mass with ∫φ² dX = ℓ).
     fn modal_mass_and_frequency(&self, s: &[Rated], b: usize) -> (f64, f64) {
-        (s[q::TOTAL].value, 2.0 * std::f64::consts::PI * self.sc.bending.frequencies_hz[b])
+        let table = self.sc.bending.modes.as_ref().and_then(|t| t.get(b)).and_then(|t| t.generalized_mass);
+        (table.unwrap_or(s[q::TOTAL].value), 2.0 * std::f64::consts::PI * self.sc.bending.frequencies_hz[b])
     }
 
     /// The model's parameters and rates from the schedule (inputs zero),
@@ -683,7 +689,8 @@ impl Flight {
             let (mass, omega) = self.modal_mass_and_frequency(s, b);
             v.p[sh.modal[0] + b] = mass;
             v.p[sh.modal[1] + b] = omega;
-            v.p[sh.modal[2] + b] = sc.bending.damping_ratio;
+            let own = sc.bending.modes.as_ref().and_then(|t| t.get(b)).and_then(|t| t.damping_ratio);
+            v.p[sh.modal[2] + b] = own.unwrap_or(sc.bending.damping_ratio);
         }
     }
 

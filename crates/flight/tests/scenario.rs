@@ -189,3 +189,21 @@ fn vehicle_tables_are_checked() {
         &["aerodynamics.normal_slope_by_mach", "aerodynamics.center_of_pressure_by_mach", "[0, 22]"],
     );
 }
+
+/// Mode tables are checked: one per frequency, stations over the whole
+/// vehicle, shapes and slopes of the stations' length.
+#[test]
+fn mode_tables_are_checked() {
+    says(
+        &edited(
+            "damping_ratio = 0.01    # assumed structural damping\n",
+            "damping_ratio = 0.01\n[[bending.modes]]\nstations = [0.0, 10.0]\nshape = [1.0, 0.5]\nslope = [0.1]\ngeneralized_mass = -3.0\n",
+        ),
+        &[
+            "`bending.modes`: expected 2 mode tables",
+            "`bending.modes[0].stations`: expected stations from 0 to vehicle.length = 22 m",
+            "`bending.modes[0].slope`: expected 2 values",
+            "`bending.modes[0].generalized_mass`: expected a positive number",
+        ],
+    );
+}

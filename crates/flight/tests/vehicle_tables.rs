@@ -158,3 +158,72 @@ fn the_mach_tables_act_where_the_mach_number_is() {
     let expected = -(10.0 - x_cm) * fz1 + (12.1 - x_cm) * fz0;
     assert!((dmy - expected).abs() < 1e-9 * expected.abs(), "ΔM_y {dmy} vs {expected}");
 }
+
+/// `[[bending.modes]]` tables of the uniform free–free beam's own shape
+/// and slope at 0.5 m stations, `n` of them (the scenario's modes).
+fn beam_tables(n: usize, length: f64, step: f64, extra: &str) -> String {
+    let mut out = String::new();
+    for i in 0..n {
+        let m = eom_flight::vehicle::beam::Mode::free_free(i, length);
+        let xs: Vec<f64> = (0..=(length / step).round() as usize).map(|k| k as f64 * step).collect();
+        let list = |f: &dyn Fn(f64) -> f64| xs.iter().map(|&x| format!("{:e}", f(x))).collect::<Vec<_>>().join(", ");
+        out += &format!(
+            "\n[[bending.modes]]\nstations = [{}]\nshape = [{}]\nslope = [{}]\n{extra}",
+            list(&|x| x),
+            list(&|x| m.shape(x)),
+            list(&|x| m.slope(x))
+        );
+    }
+    out
+}
+
+/// Mode tables sampled from the uniform-beam shapes every 0.5 m fly
+/// today's flight: the elastic case with the second mode residualized,
+/// both flown at tolerance 1e-10 (at the scenario's 1e-5 the two differ by
+/// the integrator's error, 6e-4 of the sloshing moment's scale, whatever
+/// the table's spacing), each quantity within 1e-5 of its scale, the
+/// bending coordinates included. (The interpolated shapes differ from the
+/// beam's by the cubic Hermite error, under 6e-6 at 0.5 m: below what the
+/// flight shows.)
+#[test]
+fn mode_tables_of_the_uniform_beam_fly_todays_flight() {
+    let tight = ("tolerance = 1e-5 ", "tolerance = 1e-10 ");
+    let base = scenario(&[tight]);
+    let tables = scenario(&[tight, ("[wind]\n", &format!("{}\n\n[wind]\n", beam_tables(2, 22.0, 0.5, "")))]);
+    assert_eq!(tables.bending.modes.as_ref().map(Vec::len), Some(2));
+    let (a, b) = (fly(&base, "elastic_wind_quasi_static"), fly(&tables, "elastic_wind_quasi_static"));
+    for name in [
+        "altitude_m",
+        "q_radps",
+        "alpha_deg",
+        "sloshing_moment_pitch_nm",
+        "hinge_moment_pitch_nm",
+        "eta_z_0_m",
+        "eta_z_1_m",
+    ] {
+        let (x, y) = (a.column(name), b.column(name));
+        let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let e = x.iter().zip(&y).fold(0.0f64, |m, (p, q)| m.max((p - q).abs())) / scale;
+        assert!(e < 1e-5, "{name}: {e:e}");
+    }
+}
+
+/// A table's generalized mass and damping ratio reach the model's `Mb`
+/// and `zb`, in place of the whole mass and `bending.damping_ratio`.
+#[test]
+fn a_mode_tables_mass_and_damping_reach_the_model() {
+    let sc = scenario(&[(
+        "[wind]\n",
+        &format!("{}\n\n[wind]\n", beam_tables(2, 22.0, 0.5, "generalized_mass = 4321.0\ndamping_ratio = 0.03\n")),
+    )]);
+    let case = sc.cases.iter().find(|c| c.name == "elastic_wind").cloned().unwrap_or_else(|| panic!("case"));
+    let f = eom_flight::sim::Flight::new(&sc, &case, steering(&sc).unwrap_or_else(|e| panic!("{e}")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let v = f.parameters(&f.schedule().at(50.0), 20.0);
+    let sh = f.shape();
+    for b in 0..2 {
+        assert_eq!(v.p[sh.modal[0] + b], 4321.0);
+        assert_eq!(v.p[sh.modal[2] + b], 0.03);
+        assert_eq!(v.p[sh.modal[1] + b], 2.0 * std::f64::consts::PI * sc.bending.frequencies_hz[b]);
+    }
+}
