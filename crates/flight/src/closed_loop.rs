@@ -44,6 +44,9 @@ pub struct Frozen {
     pub thrust: Thrust,
     /// Pitch command.
     pub command: PitchCommand,
+    /// The gimbal law's gains at this time (the scenario's, or the
+    /// designed schedule's).
+    pub gains: crate::control::Gains,
     /// Launch azimuth, rad from north toward east.
     pub azimuth: f64,
     /// Bending modes a plane in use, `B` (the launcher model's; the
@@ -164,8 +167,7 @@ pub fn closed_loop<T: RealField + Copy>(
     // guidance and control
     let qc = UnitQuaternion::from_euler_angles(0.0, f.command.theta, f.azimuth);
     let err = attitude_error(&qc, &att);
-    let ctl = &sc.control;
-    let (kp, kq, ki) = (c(ctl.attitude_gain), c(ctl.rate_gain), c(ctl.integral_gain));
+    let (kp, kq, ki) = (c(f.gains.attitude), c(f.gains.rate), c(f.gains.integral));
     let delta_cmd = [
         -(kp * err.y + kq * (x.omega.y - c(f.command.rate)) + ki * x.integral[0]),
         -(kp * err.z + kq * x.omega.z + ki * x.integral[1]),

@@ -130,17 +130,44 @@ impl GravityTurn {
 }
 
 /// A pitch command sampled every `step` seconds from 0, interpolated
-/// linearly (constant beyond the last sample).
+/// linearly (constant beyond the last sample), with the attitude loop's
+/// gains designed along the same flight when asked for
+/// ([`crate::control::design`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Table {
     step: f64,
     samples: Vec<PitchCommand>,
+    gains: Vec<crate::control::Gains>,
 }
 
 impl Table {
     /// From samples at `0, step, 2 step, …` (at least one).
     pub fn new(step: f64, samples: Vec<PitchCommand>) -> Table {
-        Table { step, samples }
+        Table { step, samples, gains: Vec::new() }
+    }
+
+    /// With the gains `gains` at the same times (as many as the samples).
+    pub fn with_gains(mut self, gains: Vec<crate::control::Gains>) -> Table {
+        self.gains = gains;
+        self
+    }
+
+    /// The designed gains at `t`, interpolated as the command; `None`
+    /// without a design.
+    pub fn gains(&self, t: f64) -> Option<crate::control::Gains> {
+        if self.gains.is_empty() {
+            return None;
+        }
+        let s = (t / self.step).max(0.0);
+        let k = (s.floor() as usize).min(self.gains.len() - 1);
+        let (a, b) = (self.gains[k], self.gains[(k + 1).min(self.gains.len() - 1)]);
+        let f = (s - k as f64).min(1.0);
+        let mix = |x: f64, y: f64| x + f * (y - x);
+        Some(crate::control::Gains {
+            attitude: mix(a.attitude, b.attitude),
+            rate: mix(a.rate, b.rate),
+            integral: mix(a.integral, b.integral),
+        })
     }
 
     /// The command at `t`.
@@ -172,6 +199,15 @@ impl Steering {
             Steering::Programme(p) => PitchCommand { theta: FRAC_PI_2 + p.pitched(t), rate: p.rate(t) },
             Steering::GravityTurn(gt) => gt.command(t, v_air, g, azimuth),
             Steering::Table(tab) => tab.at(t),
+        }
+    }
+
+    /// The attitude loop's designed gains at `t` (a table with a design),
+    /// else `None`: the scenario's constant gains.
+    pub fn gains(&self, t: f64) -> Option<crate::control::Gains> {
+        match self {
+            Steering::Table(tab) => tab.gains(t),
+            _ => None,
         }
     }
 }

@@ -58,26 +58,86 @@ pub fn steering(sc: &Scenario) -> Result<Steering, FlyError> {
                 Some(target) => solve_kick(sc, gt, target)?,
                 None => gt.clone(),
             };
-            let (samples, _) = design_flight(sc, &gt)?;
-            Ok(Steering::Table(Table::new(sc.flight.output_step, samples)))
+            let design = sc.control.design.as_ref();
+            let (samples, _, points) = design_flight(sc, &gt, design.is_some())?;
+            let table = Table::new(sc.flight.output_step, samples);
+            match design {
+                Some(d) => Ok(Steering::Table(table.with_gains(design_gains(sc, &gt, d, points)?))),
+                None => Ok(Steering::Table(table)),
+            }
         }
         _ => Err(FlyError::Setup { case: "design".into(), message: "the guidance law's table is missing".into() }),
     }
 }
 
-/// The design flight of the gravity turn `gt`: its pitch commands at every
-/// output, and its flight-path angle at burnout (deg above the local
-/// horizontal, of the ground-relative velocity).
-fn design_flight(sc: &Scenario, gt: &GravityTurnSpec) -> Result<(Vec<crate::guidance::PitchCommand>, f64), FlyError> {
-    let mut samples = Vec::new();
+/// One output of the design flight, for the gains' design: time, state,
+/// the control engine's thrust (N) and the air data.
+type DesignPoint = (f64, Vec<f64>, f64, crate::aerodynamics::AirData);
+
+/// The design flight of the gravity turn `gt` (flown with the scenario's
+/// constant gains): its pitch commands at every output, its flight-path
+/// angle at burnout (deg above the local horizontal, of the
+/// ground-relative velocity), and with `keep` its outputs for
+/// [`design_gains`].
+fn design_flight(
+    sc: &Scenario,
+    gt: &GravityTurnSpec,
+    keep: bool,
+) -> Result<(Vec<crate::guidance::PitchCommand>, f64, Vec<DesignPoint>), FlyError> {
+    let (mut samples, mut points) = (Vec::new(), Vec::new());
     let mut gamma = f64::NAN;
     let design = Steering::GravityTurn(GravityTurn::new(gt));
-    fly_with(sc, &design_case(), design, Loads::None, &mut |_, _, d| {
+    fly_with(sc, &design_case(), design, Loads::None, &mut |t, x, d| {
         samples.push(d.command);
         let v = d.velocity_ned;
         gamma = (-v.z).atan2(v.xy().norm()).to_degrees();
+        if keep {
+            points.push((t, x.to_vec(), d.thrust.control, d.air_data));
+        }
     })?;
-    Ok((samples, gamma))
+    Ok((samples, gamma, points))
+}
+
+/// The attitude loop's gains along the design flight of `gt`, one set per
+/// output: [`crate::control::design`] of its rigid short-period model
+/// at each of its outputs `points`, `I_y` the pitch entry of the launcher model's mass matrix with
+/// the liquid locked (the rigid part and the bobs at their hinges' lever
+/// arms), `F₂` the control engine's thrust, `q̄`, Mach and the centre of
+/// mass the flight's. Fails, naming the time, where the vehicle has no
+/// control authority.
+fn design_gains(
+    sc: &Scenario,
+    gt: &GravityTurnSpec,
+    d: &crate::scenario::GainDesign,
+    points: Vec<DesignPoint>,
+) -> Result<Vec<crate::control::Gains>, FlyError> {
+    let steering = Steering::GravityTurn(GravityTurn::new(gt));
+    let case = design_case();
+    let setup = |message: String| FlyError::Setup { case: case.name.clone(), message };
+    let flight = Flight::new(sc, &case, steering).map_err(setup)?;
+    let sh = flight.shape();
+    let (a, x_e) = (&sc.aerodynamics, sc.propulsion.position);
+    let pitch = sh.u + 4;
+    let mut out = Vec::with_capacity(points.len());
+    for (t, x, f2, air) in points {
+        let s = flight.schedule().at(t);
+        let v = flight.parameters(&s, 10.0);
+        let (q, w) = flight.model_state(&x);
+        let iy = flight.model().equations().mass(t, &q, &w, &v, flight.locked())[(pitch, pitch)];
+        let x_cm = s[crate::vehicle::schedule::q::CM].value;
+        let mu_c = f2 * (x_cm - x_e) / iy;
+        let cn = crate::aerodynamics::normal_slope(a, air.mach);
+        let x_cp = crate::aerodynamics::center_of_pressure(a, air.mach);
+        let mu_alpha = air.qbar * a.reference_area * cn * (x_cp - x_cm) / iy;
+        let g = crate::control::design(mu_c, mu_alpha, d.natural_frequency_rad_s, d.damping_ratio, d.integral_time_s)
+            .ok_or_else(|| {
+                setup(format!(
+                    "control.design: no control authority at t = {t:.2} s (control thrust {f2:.0} N, thrust point {x_e} m, centre of mass {x_cm:.2} m)"
+                ))
+            })?;
+        out.push(g);
+    }
+    Ok(out)
 }
 
 /// Smallest and largest kick angles the shooting tries, degrees.
@@ -99,8 +159,8 @@ pub fn solve_kick(sc: &Scenario, gt: &GravityTurnSpec, target: f64) -> Result<Gr
     // the last failed design flight's error, for the report
     let failure = std::cell::RefCell::new(String::new());
     let miss = |kick: f64| -> Result<f64, FlyError> {
-        match design_flight(sc, &with(kick)) {
-            Ok((_, gamma)) => Ok(gamma - target),
+        match design_flight(sc, &with(kick), false) {
+            Ok((_, gamma, _)) => Ok(gamma - target),
             // a vehicle that cannot lift off fails at any kick
             Err(e @ FlyError::Guard { time, .. }) if time > 0.0 => {
                 *failure.borrow_mut() = e.to_string();

@@ -336,6 +336,23 @@ pub struct Control {
     pub rate_gain: f64,
     /// Gimbal angle per integrated attitude error, rad/(rad s).
     pub integral_gain: f64,
+    /// Gains designed from the vehicle instead (optional; the three gains
+    /// above then fly the design flight only): scheduled along the design
+    /// flight from its rigid short-period model (`crate::control::design`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<GainDesign>,
+}
+
+/// The attitude loop's design targets.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GainDesign {
+    /// Natural frequency of the rigid closed-loop pitch mode, rad/s.
+    pub natural_frequency_rad_s: f64,
+    /// Its damping ratio.
+    pub damping_ratio: f64,
+    /// Time constant of the integral term, s (`K_i = K_θ / T_i`).
+    pub integral_time_s: f64,
 }
 
 /// One case.
@@ -820,6 +837,11 @@ impl Scenario {
             c.positive(&k("length"), g.length);
             c.finite(&k("speed"), g.speed);
             c.finite(&k("toward_deg"), g.toward_deg);
+        }
+        if let Some(d) = &self.control.design {
+            c.within("control.design.natural_frequency_rad_s", d.natural_frequency_rad_s, 0.05, 50.0);
+            c.within("control.design.damping_ratio", d.damping_ratio, 0.05, 2.0);
+            c.positive("control.design.integral_time_s", d.integral_time_s);
         }
         let g = &self.guidance;
         // every table given is checked; the one the law names must be given

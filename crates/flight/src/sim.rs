@@ -518,6 +518,11 @@ impl Flight {
             earth: self.earth,
             thrust: propulsion::thrust(pr, t, air.pressure),
             command: PitchCommand::default(),
+            gains: self.steering.gains(t).unwrap_or(crate::control::Gains {
+                attitude: self.sc.control.attitude_gain,
+                rate: self.sc.control.rate_gain,
+                integral: self.sc.control.integral_gain,
+            }),
             azimuth: self.azimuth,
             bending: sh.bending,
             shape_thrust: [0.0; MAX_BENDING],

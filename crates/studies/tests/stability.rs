@@ -454,3 +454,51 @@ fn planes_decouple_about_the_planar_nominal() {
     eprintln!("joint against apart: worst distance {worst:.3} of the allowance");
     assert!(worst < 1.0, "{worst}");
 }
+
+/// `[control.design]`: gains scheduled from the rigid short-period model
+/// put the frozen-time closed loop's rigid pitch mode (liquid locked, rigid
+/// structure) near the stated natural frequency and damping along the
+/// whole flight, for the paper's vehicle and one 2 000 kg heavier whose
+/// kick is solved for. The design's model leaves out the actuator lag
+/// (50 ms, a phase lag ωτ = 0.075 rad at 1.5 rad/s), the integral term
+/// and the normal force's lift on the path (`Z_w`), which the analysis
+/// keeps: they pull the mode 5–7 % below the stated frequency (measured:
+/// 1.40–1.43 rad/s, damping 0.69–0.70); asked within 10 % and 0.05.
+#[test]
+fn designed_gains_place_the_rigid_pitch_mode() {
+    let design = "[control.design]\nnatural_frequency_rad_s = 1.5\ndamping_ratio = 0.7\nintegral_time_s = 5.0\n\n# The cases the paper compares.";
+    for extra in [
+        vec![],
+        vec![("mass = 7135.0", "mass = 9135.0"), ("blend = 10.0 ", "target_flight_path_deg = 42.0\nblend = 10.0 ")],
+    ] {
+        let mut text = PAPER_SCENARIO.replacen("# The cases the paper compares.", design, 1);
+        for (from, to) in &extra {
+            text = text.replacen(from, to, 1);
+        }
+        let sc = Scenario::from_toml(&text).unwrap_or_else(|e| panic!("{e:?}"));
+        let st = steering(&sc).unwrap_or_else(|e| panic!("{e}"));
+        let case = Case {
+            name: "rigid".into(),
+            slosh: false,
+            wind: false,
+            elasticity: false,
+            quasi_static_modes: vec![],
+            tolerance: None,
+        };
+        let nom = nominal(&sc, &case, &st).unwrap_or_else(|e| panic!("{e}"));
+        let f = Flight::new(&sc, &case, st.clone()).unwrap_or_else(|e| panic!("{e}"));
+        for t in [5.0, 40.0, 75.0, 110.0] {
+            let x = nom.at(t).unwrap_or_else(|| panic!("no state at {t}"));
+            let lin = linearize(&f, t, &x).unwrap_or_else(|e| panic!("{e}"));
+            let (closed, _) = plane_modes(&plane_system(&lin, &f, &x, Plane::Pitch)).unwrap_or_else(|e| panic!("{e}"));
+            let rigid = closed
+                .iter()
+                .filter(|m| m.label == "rigid pitch" && m.eigenvalue.im.abs() > 0.1)
+                .min_by(|a, b| (a.eigenvalue.norm() - 1.5).abs().total_cmp(&(b.eigenvalue.norm() - 1.5).abs()))
+                .unwrap_or_else(|| panic!("t {t}: no oscillatory rigid pitch mode"));
+            let (w, z) = (rigid.eigenvalue.norm(), rigid.damping);
+            eprintln!("{extra:?} t {t}: ω {w:.3} rad/s, ζ {z:.3}");
+            assert!((w - 1.5).abs() < 0.1 * 1.5 && (z - 0.7).abs() < 0.05, "t {t}: ω {w}, ζ {z}");
+        }
+    }
+}
