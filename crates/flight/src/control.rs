@@ -40,7 +40,7 @@ pub struct Gains {
 /// where the vehicle has no control authority (`μ_c ≤ 0`: the engine at
 /// or ahead of the centre of mass, or no thrust).
 pub fn design(mu_c: f64, mu_alpha: f64, omega: f64, zeta: f64, integral_time: f64) -> Option<Gains> {
-    if !(mu_c > 0.0) || !mu_alpha.is_finite() {
+    if mu_c.is_nan() || mu_c <= 0.0 || !mu_alpha.is_finite() {
         return None;
     }
     let attitude = (omega * omega + mu_alpha) / mu_c;
