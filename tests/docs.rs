@@ -9,11 +9,36 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The targets of the Markdown links `[text](target)` of `text`, without
-/// anchors, web addresses or e-mail addresses.
+/// `text` with its code spans (`` `…` ``) and fenced blocks blanked:
+/// `ms[j, k](t, n)` there is code, not a link.
+fn without_code(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut fenced = false;
+    for line in text.lines() {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+            out.push('\n');
+            continue;
+        }
+        if !fenced {
+            // every other backtick-delimited stretch is code
+            for (i, part) in line.split('`').enumerate() {
+                if i % 2 == 0 {
+                    out.push_str(part);
+                }
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The targets of the Markdown links `[text](target)` of `text` outside
+/// code, without anchors, web addresses or e-mail addresses.
 fn links(text: &str) -> Vec<String> {
+    let text = without_code(text);
     let mut out = Vec::new();
-    let mut rest = text;
+    let mut rest = text.as_str();
     while let Some(i) = rest.find("](") {
         rest = &rest[i + 2..];
         let Some(end) = rest.find(')') else { break };
@@ -61,6 +86,13 @@ fn every_relative_link_leads_to_a_file() {
             assert!(dir.join(&l).exists(), "{}: the link {l} leads nowhere", doc.display());
         }
     }
+}
+
+/// Code spans are not links; links beside them are.
+#[test]
+fn links_skip_code() {
+    let text = "`ms[j, k](t, n)` and [the guide](docs/guide/README.md)\n```\n[x](nowhere)\n```\n[y](b.md)";
+    assert_eq!(links(text), ["docs/guide/README.md", "b.md"]);
 }
 
 /// The README stays a front door: at most 250 lines.
