@@ -124,7 +124,9 @@ pub struct LoopOutput<T> {
 ///
 /// Forces (body axes): aerodynamics `F_a` at the centre of pressure with
 /// the air velocity `V − C W`; the engines `F_e` at `r_E = (X_E − X_cm,
-/// Σ η_y Φ(X_E), Σ η_z Φ(X_E))`, turned by the slopes Σ η Φ′(X_E);
+/// o_y + Σ η_y Φ(X_E), o_z + Σ η_z Φ(X_E))` (`o` the thrust point's
+/// offset), turned by the slopes Σ η Φ′(X_E) and the main engine's
+/// misalignment;
 /// Coriolis `−2 M C (Ω × v_NED)`. Moment `r_cp × F_a + r_E × F_e`; modal
 /// forces `F_y,e Φ(X_E) + F_y,a Φ(X_cp)` (and z). Control law and actuator:
 /// [`crate::control`].
@@ -154,7 +156,7 @@ pub fn closed_loop<T: RealField + Copy>(
         s_z += eta_z[b] * c(f.slope_thrust[b]);
     }
     let f_eng = propulsion::force(&f.thrust, &gimbal, (s_y, s_z));
-    let r_e = Vector3::new(c(pr.position - f.x_cm), e_y, e_z);
+    let r_e = Vector3::new(c(pr.position - f.x_cm), c(pr.offset[0]) + e_y, c(pr.offset[1]) + e_z);
     let coriolis = att.inverse_transform_vector(&f.earth.coriolis_ned(&velocity_ned));
     let force = f_aero + f_eng + coriolis * c(f.mass);
     let moment = r_cp.cross(&f_aero) + r_e.cross(&f_eng);

@@ -9,19 +9,31 @@
 //! `F1 (1, s_y, s_z)`; the control engine's gimbal angles add
 //! `F2 (cos δp cos δy, −sin δy, sin δp)` plus the same tilt. δp > 0 pushes
 //! the tail toward +z: a nose-up (+q) moment; δy > 0 pushes it toward −y: a
-//! nose-right (+r) moment. The moment about the model's origin is
-//! `r_E × F` with `r_E = (X_E − X_cm, e_y, e_z)`.
+//! nose-right (+r) moment. A misaligned main engine's thrust line is
+//! turned the same way by its misalignment angles (εp, εy):
+//! `F1 (cos εp cos εy, −sin εy, sin εp)`. The moment about the model's
+//! origin is `r_E × F` with `r_E = (X_E − X_cm, o_y + e_y, o_z + e_z)`,
+//! `(o_y, o_z)` the thrust point's offset from the axis.
 
 use crate::scenario::{Propulsion, ThrustCurve};
 use nalgebra::{RealField, Vector3};
 
-/// Thrust of each engine, N.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Thrust of each engine, N, and the main engine's thrust line.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Thrust {
     /// Main engine F1.
     pub main: f64,
     /// Control engine F2.
     pub control: f64,
+    /// The main engine's thrust line in body axes before bending, a unit
+    /// vector: `(cos εp cos εy, −sin εy, sin εp)` of its misalignment.
+    pub main_direction: [f64; 3],
+}
+
+impl Default for Thrust {
+    fn default() -> Thrust {
+        Thrust { main: 0.0, control: 0.0, main_direction: [1.0, 0.0, 0.0] }
+    }
 }
 
 /// The engines' thrust at time `t` (s) and ambient pressure `pressure`
@@ -33,9 +45,11 @@ pub fn thrust(p: &Propulsion, t: f64, pressure: f64) -> Thrust {
         Some(c) => crate::table::interp(&c.times, &c.vacuum_thrust, t),
         None => constant,
     };
+    let [ep, ey] = p.main.misalignment_deg.map(f64::to_radians);
     Thrust {
         main: (vacuum(p.main.vacuum_thrust, &p.main.thrust_curve) - pressure * p.main.exit_area).max(0.0),
         control: (vacuum(p.control.vacuum_thrust, &p.control.thrust_curve) - pressure * p.control.exit_area).max(0.0),
+        main_direction: [ep.cos() * ey.cos(), -ey.sin(), ep.sin()],
     }
 }
 
@@ -62,7 +76,12 @@ impl<T: RealField + Copy> Gimbal<T> {
 /// slopes `slope = (s_y, s_z)` at the thrust point (rad).
 pub fn force<T: RealField + Copy>(th: &Thrust, g: &Gimbal<T>, slope: (T, T)) -> Vector3<T> {
     let (f1, f2): (T, T) = (nalgebra::convert(th.main), nalgebra::convert(th.control));
-    Vector3::new(f1 + f2 * g.cos_p * g.cos_y, (f1 + f2) * slope.0 - f2 * g.sin_y, (f1 + f2) * slope.1 + f2 * g.sin_p)
+    let d = th.main_direction.map(|v| -> T { nalgebra::convert(v) });
+    Vector3::new(
+        f1 * d[0] + f2 * g.cos_p * g.cos_y,
+        f1 * d[1] + (f1 + f2) * slope.0 - f2 * g.sin_y,
+        f1 * d[2] + (f1 + f2) * slope.1 + f2 * g.sin_p,
+    )
 }
 
 #[cfg(test)]
@@ -81,7 +100,7 @@ mod tests {
     /// virtual work.
     #[test]
     fn engine_moment_is_the_virtual_work_and_eq_27_has_a_sign_error() {
-        let th = Thrust { main: 300e3, control: 60e3 };
+        let th = Thrust { main: 300e3, control: 60e3, ..Thrust::default() };
         let (x_e, e_z, s, beta) = (-9.4, 0.013, 0.004, 0.03);
         let f = force(&th, &Gimbal::new(beta, 0.0), (0.0, s));
         let r = Vector3::new(x_e, 0.0, e_z);
@@ -107,7 +126,8 @@ mod tests {
         use crate::scenario::{ControlEngine, MainEngine};
         let p = Propulsion {
             position: 0.5,
-            main: MainEngine { vacuum_thrust: 340e3, exit_area: 0.25, thrust_curve: None },
+            main: MainEngine { vacuum_thrust: 340e3, exit_area: 0.25, thrust_curve: None, misalignment_deg: [0.0; 2] },
+            offset: [0.0; 2],
             control: ControlEngine {
                 vacuum_thrust: 60e3,
                 exit_area: 0.05,
@@ -119,7 +139,7 @@ mod tests {
         };
         let t = thrust(&p, 5.0, 101_325.0);
         assert!((t.main - (340e3 - 25_331.25)).abs() < 1e-9 && (t.control - (60e3 - 5066.25)).abs() < 1e-9);
-        assert_eq!(thrust(&p, 5.0, 0.0), Thrust { main: 340e3, control: 60e3 });
+        assert_eq!(thrust(&p, 5.0, 0.0), Thrust { main: 340e3, control: 60e3, ..Thrust::default() });
         // a curve: a 1 s rise, a plateau, a shutdown at 110 s
         let mut p = p;
         p.main.thrust_curve =

@@ -92,6 +92,23 @@ pub struct CylinderSpec {
     pub inner_radius: f64,
 }
 
+/// A mass item of the structure: a mass at a station on the axis, with the
+/// inertia of a thin disc of `radius` about its own centre (none for a
+/// radius of 0). Carried as a solid cylinder 1 mm long.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassItem {
+    /// What it is.
+    pub name: String,
+    /// Mass, kg.
+    pub mass: f64,
+    /// `X` of its centre of mass, m.
+    pub station: f64,
+    /// Radius of its disc, m (0: a point mass).
+    #[serde(default)]
+    pub radius: f64,
+}
+
 /// A propellant tank.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -126,6 +143,10 @@ pub struct VehicleSpec {
     pub structure: Vec<CylinderSpec>,
     /// Propellant tanks: as many as the launcher model's `T`.
     pub tanks: Vec<TankSpec>,
+    /// Mass items of the structure, each at a station (optional: avionics,
+    /// separation hardware, ballast).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub items: Vec<MassItem>,
     /// Slosh modes per tank: the launcher model's `K` (optional; it picks
     /// among compiled models of the same number of tanks and bending
     /// modes, and is checked against the model flown).
@@ -144,6 +165,15 @@ pub struct MainEngine {
     /// Vacuum thrust against time (optional; replaces `vacuum_thrust`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrust_curve: Option<ThrustCurve>,
+    /// Misalignment of the thrust line, degrees: pitch (turning it toward
+    /// +z, as a positive pitch gimbal angle) and yaw (toward −y, as a
+    /// positive yaw gimbal angle). Optional, default none.
+    #[serde(default, skip_serializing_if = "is_zero_pair")]
+    pub misalignment_deg: [f64; 2],
+}
+
+fn is_zero_pair(v: &[f64; 2]) -> bool {
+    *v == [0.0, 0.0]
 }
 
 /// An engine's vacuum thrust against time, linear between the points and
@@ -184,6 +214,10 @@ pub struct ControlEngine {
 pub struct Propulsion {
     /// `X` of the engines' thrust point (gimbal), m.
     pub position: f64,
+    /// Offset of the thrust point from the vehicle's axis, m: `y`, `z`
+    /// (body axes). Optional, default none.
+    #[serde(default, skip_serializing_if = "is_zero_pair")]
+    pub offset: [f64; 2],
     /// Main engine.
     pub main: MainEngine,
     /// Control engine.
@@ -665,6 +699,12 @@ impl Scenario {
                 c.fail(k("length"), format!("to end within vehicle.length = {}", v.length), s.start + s.length);
             }
         }
+        for (i, m) in v.items.iter().enumerate() {
+            let k = |f: &str| format!("vehicle.items[{i}].{f}");
+            c.positive(&k("mass"), m.mass);
+            c.within(&k("station"), m.station, 0.0, v.length);
+            c.within(&k("radius"), m.radius, 0.0, v.diameter / 2.0);
+        }
         let shape = self.model.shape();
         if v.tanks.len() != shape.tanks {
             c.fail(
@@ -726,6 +766,12 @@ impl Scenario {
         let p = &self.propulsion;
         c.within("propulsion.position", p.position, 0.0, v.length);
         c.positive("propulsion.main.vacuum_thrust", p.main.vacuum_thrust);
+        for (i, a) in p.main.misalignment_deg.iter().enumerate() {
+            c.within(&format!("propulsion.main.misalignment_deg[{i}]"), *a, -5.0, 5.0);
+        }
+        for (i, o) in p.offset.iter().enumerate() {
+            c.within(&format!("propulsion.offset[{i}]"), *o, -v.diameter / 2.0, v.diameter / 2.0);
+        }
         for (key, curve) in [
             ("propulsion.main.thrust_curve", &p.main.thrust_curve),
             ("propulsion.control.thrust_curve", &p.control.thrust_curve),

@@ -227,3 +227,84 @@ fn a_mode_tables_mass_and_damping_reach_the_model() {
         assert_eq!(v.p[sh.modal[1] + b], 2.0 * std::f64::consts::PI * sc.bending.frequencies_hz[b]);
     }
 }
+
+/// A mass item adds its mass to the vehicle and moves the centre of mass
+/// to the mass-weighted mean, `(M X_cm + m X)/(M + m)`, at every time; its
+/// pitch inertia about the new centre of mass is the old one's, moved by
+/// the parallel-axis theorem, plus `m (X − X_cm′)²` and the disc's own
+/// `m r²/4` (checked at lift-off, all liquid locked: the vehicle's own
+/// inertia from its mass model).
+#[test]
+fn a_mass_item_moves_the_mass_properties_by_hand() {
+    let base = scenario(&[]);
+    let item = "[[vehicle.items]]\nname = \"ballast\"\nmass = 500.0\nstation = 20.0\nradius = 0.4\n\n[[vehicle.structure]]\nname = \"engine bay";
+    let sc = scenario(&[("[[vehicle.structure]]\nname = \"engine bay", item)]);
+    assert_eq!(sc.vehicle.items.len(), 1);
+    let mb = eom_flight::vehicle::mass_model(&base).unwrap_or_else(|e| panic!("{e}"));
+    let mi = eom_flight::vehicle::mass_model(&sc).unwrap_or_else(|e| panic!("{e}"));
+    for t in [0.0, 60.0, 119.0] {
+        let (a, b) =
+            (mb.with_rates(t).unwrap_or_else(|e| panic!("{e}")), mi.with_rates(t).unwrap_or_else(|e| panic!("{e}")));
+        let (m0, x0) = (a.total_mass.re, a.center_of_mass.re);
+        assert!((b.total_mass.re - (m0 + 500.0)).abs() < 1e-9, "t {t}");
+        let x1 = (m0 * x0 + 500.0 * 20.0) / (m0 + 500.0);
+        assert!((b.center_of_mass.re - x1).abs() < 1e-9, "t {t}: {} vs {x1}", b.center_of_mass.re);
+        // the rigid part's pitch inertia about its own centre of mass
+        let (mr, xr) = (a.rigid_mass.re, x0 + a.rigid_center.re);
+        let xr1 = (mr * xr + 500.0 * 20.0) / (mr + 500.0);
+        let own = 500.0 * (3.0 * 0.4f64.powi(2) + 1e-6) / 12.0;
+        let iyy = a.iyy.re + mr * (xr - xr1).powi(2) + 500.0 * (20.0 - xr1).powi(2) + own;
+        assert!((b.iyy.re - iyy).abs() < 1e-9 * iyy, "t {t}: {} vs {iyy}", b.iyy.re);
+        assert!((b.center_of_mass.re + b.rigid_center.re - xr1).abs() < 1e-9);
+    }
+    // refused where it cannot be
+    let bad =
+        "[[vehicle.items]]\nname = \"x\"\nmass = -1.0\nstation = 30.0\n\n[[vehicle.structure]]\nname = \"engine bay";
+    let text = PAPER_SCENARIO.replacen("[[vehicle.structure]]\nname = \"engine bay", bad, 1);
+    let errs = Scenario::from_toml(&text).err().unwrap_or_default();
+    let e = errs.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("\n");
+    assert!(e.contains("vehicle.items[0].mass") && e.contains("vehicle.items[0].station"), "{e}");
+}
+
+/// A main engine misaligned by 0.2° in pitch and −0.1° in yaw, on a thrust
+/// point 5 mm off the axis in z and −3 mm in y: at one state of a rigid
+/// flight (no bending, so `r_E = (X_E − X_cm, 0, 0)` before the offset)
+/// the loop's force changes by `F₁ (d′ − d)`, `d′ = (cos εp cos εy, −sin
+/// εy, sin εp)`, and its moment by `r_E × ΔF + o × F_e′`, with the engines'
+/// force `F_e′` written out from the gimbal angles of the state.
+#[test]
+fn misalignment_and_offset_turn_and_move_the_thrust() {
+    let base = scenario(&[]);
+    let sc = scenario(&[
+        (MAIN, &format!("{MAIN}misalignment_deg = [0.2, -0.1]\n")),
+        ("position = 0.5 ", "offset = [-0.003, 0.005]\nposition = 0.5 "),
+    ]);
+    let (flight0, mut x) = eom_flight::run::state_at(&base, "no_slosh_wind", 40.0).unwrap_or_else(|e| panic!("{e}"));
+    let sh = flight0.shape().clone();
+    x[sh.delta_p()] = 0.01;
+    x[sh.delta_p() + 1] = -0.004;
+    let case = base.cases.iter().find(|c| c.name == "no_slosh_wind").cloned().unwrap_or_else(|| panic!("case"));
+    let flight = eom_flight::sim::Flight::new(&sc, &case, steering(&base).unwrap_or_else(|e| panic!("{e}")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let at = |f: &eom_flight::sim::Flight, sc: &Scenario| {
+        let s = f.schedule().at(40.0);
+        let (frozen, _) = f.frozen(40.0, &x, &s);
+        (eom_flight::closed_loop::closed_loop(sc, &frozen, &f.loop_state(&x), None), frozen)
+    };
+    let ((l0, f0), (l1, f1)) = (at(&flight0, &base), at(&flight, &sc));
+    let (ep, ey) = (0.2f64.to_radians(), -0.1f64.to_radians());
+    let d = nalgebra::Vector3::new(ep.cos() * ey.cos(), -ey.sin(), ep.sin());
+    let t1 = f1.thrust.main;
+    assert_eq!(t1, f0.thrust.main);
+    let df = (d - nalgebra::Vector3::x()) * t1;
+    assert!((l1.force - l0.force - df).norm() < 1e-9 * t1, "{} vs {df}", l1.force - l0.force);
+    // the engines' force with the misalignment, from the gimbal angles
+    let (dp, dy) = (x[sh.delta_p()], x[sh.delta_p() + 1]);
+    let f2 = f1.thrust.control;
+    let fe = d * t1 + nalgebra::Vector3::new(dp.cos() * dy.cos(), -dy.sin(), dp.sin()) * f2;
+    let r = nalgebra::Vector3::new(sc.propulsion.position - f1.x_cm, 0.0, 0.0);
+    let o = nalgebra::Vector3::new(0.0, -0.003, 0.005);
+    let dm = r.cross(&df) + o.cross(&fe);
+    assert!((l1.moment - l0.moment - dm).norm() < 1e-9 * dm.norm(), "{} vs {dm}", l1.moment - l0.moment);
+    assert!(dm.y.abs() > 100.0, "a moment of {} N m", dm.y);
+}

@@ -22,6 +22,18 @@ pub fn mass_model(sc: &Scenario) -> Result<Vehicle, VehicleError> {
             outer_radius: c.outer_radius,
             inner_radius: c.inner_radius,
         })
+        .chain(sc.vehicle.items.iter().map(|m| {
+            // a disc 1 mm long: its own pitch inertia m (3 r² + ℓ²)/12 is
+            // the thin disc's m r²/4 to 1e-7 kg m² for ℓ = 1 mm
+            const LENGTH: f64 = 1e-3;
+            Cylinder {
+                mass: m.mass,
+                start: m.station - LENGTH / 2.0,
+                length: LENGTH,
+                outer_radius: m.radius.max(1e-6),
+                inner_radius: 0.0,
+            }
+        }))
         .collect();
     let tanks = sc
         .vehicle
