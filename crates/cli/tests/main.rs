@@ -6,6 +6,7 @@ mod cli;
 mod disperse_command;
 mod fly_command;
 mod fmu_command;
+mod model_option;
 mod stability_command;
 
 /// Common helpers.

@@ -57,11 +57,12 @@ pub fn layout_of(m: &eom_symbolic::elaborate::Model) -> Layout {
 }
 
 impl Derived {
-    /// Derives the model file text `src`; `Err` with the model error's
-    /// text (line and column) or the contract's problems.
-    pub fn from_text(src: &str) -> Result<Derived, String> {
-        let interpreter = Interpreter::from_text(src).map_err(|e| e.to_string())?;
-        Self::new(interpreter, src).map_err(|e| e.to_string())
+    /// Derives the model file text `src` read from `origin`; `Err` with
+    /// every model error as `origin:line:column: message`, or the
+    /// contract's problems.
+    pub fn from_text(src: &str, origin: &str) -> Result<Derived, String> {
+        let interpreter = Interpreter::from_text(src).map_err(|e| e.with_file(origin))?;
+        Self::new(interpreter, src).map_err(|e| format!("{origin}: {e}"))
     }
 
     /// The launcher model of a derivation of the model file text `source`,

@@ -106,7 +106,7 @@ impl LauncherModel {
     /// A launcher model derived from the model file text `src` read from
     /// `origin` (a path, for messages), evaluated from its tape.
     pub fn derive(src: &str, origin: &str) -> Result<LauncherModel, String> {
-        let d = derived::Derived::from_text(src).map_err(|e| format!("{origin}: {e}"))?;
+        let d = derived::Derived::from_text(src, origin)?;
         Ok(LauncherModel { equations: Arc::new(d), origin: origin.to_string(), source: Some(src.into()) })
     }
 
