@@ -128,6 +128,8 @@ mod tests {
             position: 0.5,
             main: MainEngine { vacuum_thrust: 340e3, exit_area: 0.25, thrust_curve: None, misalignment_deg: [0.0; 2] },
             offset: [0.0; 2],
+            mass_flow: None,
+            mixture_ratio: None,
             control: ControlEngine {
                 vacuum_thrust: 60e3,
                 exit_area: 0.05,

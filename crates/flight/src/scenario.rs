@@ -125,10 +125,28 @@ pub struct TankSpec {
     pub density: f64,
     /// Liquid mass at lift-off, kg.
     pub liquid_mass: f64,
-    /// Mass flow out of the tank, kg/s.
-    pub flow: f64,
+    /// Mass flow out of the tank, kg/s (0: it does not drain). Optional
+    /// for a tank of a `propellant`: then its share of the engines' flow
+    /// ([`Scenario::tank_flow`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow: Option<f64>,
+    /// The propellant it holds (optional): a tank without a `flow` drains
+    /// its share of the engines' `propulsion.mass_flow` by
+    /// `propulsion.mixture_ratio`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub propellant: Option<Propellant>,
     /// Slosh damping ratio of every mode (baffles).
     pub damping_ratio: f64,
+}
+
+/// What a tank holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Propellant {
+    /// The oxidizer: `r/(1 + r)` of the engines' flow.
+    Oxidizer,
+    /// The fuel: `1/(1 + r)` of it.
+    Fuel,
 }
 
 /// Structure and tanks.
@@ -214,6 +232,14 @@ pub struct ControlEngine {
 pub struct Propulsion {
     /// `X` of the engines' thrust point (gimbal), m.
     pub position: f64,
+    /// The engines' propellant flow, kg/s (optional: for tanks that drain
+    /// their share of it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_flow: Option<f64>,
+    /// Oxidizer to fuel mass ratio `r` of that flow (optional, as
+    /// `mass_flow`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mixture_ratio: Option<f64>,
     /// Offset of the thrust point from the vehicle's axis, m: `y`, `z`
     /// (body axes). Optional, default none.
     #[serde(default, skip_serializing_if = "is_zero_pair")]
@@ -647,6 +673,33 @@ impl Scenario {
             .unwrap_or(builtin)
     }
 
+    /// The mass flow out of tank `j`, kg/s: its own `flow`, or its share
+    /// of the engines' flow `ṁ` (`propulsion.mass_flow`) by the mixture
+    /// ratio `r`: the oxidizer `ṁ r/(1 + r)`, the fuel `ṁ/(1 + r)`, split
+    /// among the tanks of that propellant without a flow of their own in
+    /// proportion to their loads (so that they empty together), less the
+    /// flows the others of that propellant give. NaN where the scenario
+    /// does not say (`check` reports it).
+    pub fn tank_flow(&self, j: usize) -> f64 {
+        let tanks = &self.vehicle.tanks;
+        let t = &tanks[j];
+        if let Some(flow) = t.flow {
+            return flow;
+        }
+        let (Some(prop), Some(m), Some(r)) = (t.propellant, self.propulsion.mass_flow, self.propulsion.mixture_ratio)
+        else {
+            return f64::NAN;
+        };
+        let total = match prop {
+            Propellant::Oxidizer => m * r / (1.0 + r),
+            Propellant::Fuel => m / (1.0 + r),
+        };
+        let same = || tanks.iter().filter(|o| o.propellant == Some(prop));
+        let given: f64 = same().filter_map(|o| o.flow).sum();
+        let load: f64 = same().filter(|o| o.flow.is_none()).map(|o| o.liquid_mass).sum();
+        (total - given) * t.liquid_mass / load
+    }
+
     /// The sizes the scenario must have for its model, as the refusal
     /// names them: the model's origin and the other compiled sizes, and
     /// `--model` for any other.
@@ -724,7 +777,18 @@ impl Scenario {
             c.positive(&k("height"), t.height);
             c.positive(&k("density"), t.density);
             c.positive(&k("liquid_mass"), t.liquid_mass);
-            c.non_negative(&k("flow"), t.flow);
+            match (t.flow, t.propellant, self.propulsion.mass_flow, self.propulsion.mixture_ratio) {
+                (Some(flow), _, _, _) => c.non_negative(&k("flow"), flow),
+                (None, Some(_), Some(_), Some(_)) => {}
+                (None, Some(_), _, _) => c.fail(
+                    k("flow"),
+                    "a flow, or propulsion.mass_flow and propulsion.mixture_ratio for its propellant's share",
+                    "none",
+                ),
+                (None, None, _, _) => {
+                    c.fail(k("flow"), "a flow, or a propellant to drain its share of the engines' flow", "none")
+                }
+            }
             c.within(&k("damping_ratio"), t.damping_ratio, 0.0, 1.0);
             c.within(&k("bottom"), t.bottom, 0.0, v.length);
             if t.bottom + t.height > v.length + 1e-9 {
@@ -752,18 +816,25 @@ impl Scenario {
                     format!("{} kg, which fills {fill:.3} m", t.liquid_mass),
                 );
             }
-            if t.flow * f.duration >= t.liquid_mass {
+            let flow = self.tank_flow(j);
+            if flow * f.duration >= t.liquid_mass {
                 c.fail(
                     k("flow"),
                     format!(
                         "less than liquid_mass / flight.duration = {:.4} kg/s (the tank must not run dry)",
                         t.liquid_mass / f.duration
                     ),
-                    t.flow,
+                    flow,
                 );
             }
         }
         let p = &self.propulsion;
+        if let Some(m) = p.mass_flow {
+            c.positive("propulsion.mass_flow", m);
+        }
+        if let Some(r) = p.mixture_ratio {
+            c.positive("propulsion.mixture_ratio", r);
+        }
         c.within("propulsion.position", p.position, 0.0, v.length);
         c.positive("propulsion.main.vacuum_thrust", p.main.vacuum_thrust);
         for (i, a) in p.main.misalignment_deg.iter().enumerate() {

@@ -308,3 +308,36 @@ fn misalignment_and_offset_turn_and_move_the_thrust() {
     assert!((l1.moment - l0.moment - dm).norm() < 1e-9 * dm.norm(), "{} vs {dm}", l1.moment - l0.moment);
     assert!(dm.y.abs() > 100.0, "a moment of {} N m", dm.y);
 }
+
+/// Tanks that drain their propellant's share of the engines' flow: the
+/// paper's two tanks so given (159.154 kg/s at a mixture ratio of
+/// 113.68/45.474) drain exactly the flows the scenario writes out, and fly
+/// its flight; the three-tank vehicle's two oxidizer tanks split the
+/// oxidizer's share by their loads, by hand.
+#[test]
+fn tanks_drain_their_share_of_the_engines_flow() {
+    let (ox, fuel) = (113.68, 45.474);
+    let shares = scenario(&[
+        ("flow = 113.68 ", "propellant = \"oxidizer\"\n#"),
+        ("flow = 45.474 ", "propellant = \"fuel\"\n#"),
+        ("position = 0.5 ", &format!("mass_flow = {}\nmixture_ratio = {}\nposition = 0.5 ", ox + fuel, ox / fuel)),
+    ]);
+    assert_eq!(shares.vehicle.tanks[0].flow, None);
+    assert!((shares.tank_flow(0) - ox).abs() < 1e-9 && (shares.tank_flow(1) - fuel).abs() < 1e-9);
+    let (a, b) = (fly(&scenario(&[]), "wind"), fly(&shares, "wind"));
+    let e = a.column("mass_kg").iter().zip(&b.column("mass_kg")).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(e < 1e-6, "mass differs by {e} kg");
+    // three tanks: the oxidizer's share split by load
+    let three = include_str!("../../../scenarios/examples/three-tank.toml");
+    let sc = Scenario::from_toml(three).unwrap_or_else(|e| panic!("{e:?}"));
+    let (m, r) = (sc.propulsion.mass_flow.unwrap_or(f64::NAN), sc.propulsion.mixture_ratio.unwrap_or(f64::NAN));
+    let loads: Vec<f64> = sc.vehicle.tanks.iter().map(|t| t.liquid_mass).collect();
+    let ox_share = m * r / (1.0 + r);
+    assert!((sc.tank_flow(0) - ox_share * loads[0] / (loads[0] + loads[1])).abs() < 1e-12);
+    assert!((sc.tank_flow(1) - ox_share * loads[1] / (loads[0] + loads[1])).abs() < 1e-12);
+    assert!((sc.tank_flow(2) - m / (1.0 + r)).abs() < 1e-12);
+    // a tank with neither a flow nor a propellant is refused
+    let text = PAPER_SCENARIO.replacen("flow = 113.68 ", "#", 1);
+    let errs = Scenario::from_toml(&text).err().unwrap_or_default();
+    assert!(errs.iter().any(|e| e.to_string().contains("vehicle.tanks[0].flow")), "{errs:?}");
+}

@@ -39,13 +39,14 @@ pub fn mass_model(sc: &Scenario) -> Result<Vehicle, VehicleError> {
         .vehicle
         .tanks
         .iter()
-        .map(|t| DrainingTank {
+        .enumerate()
+        .map(|(j, t)| DrainingTank {
             diameter: t.diameter,
             bottom: t.bottom,
             height: t.height,
             density: t.density,
             liquid_mass: t.liquid_mass,
-            flow: t.flow,
+            flow: sc.tank_flow(j),
         })
         .collect();
     Vehicle::new(structure, tanks, sc.model.shape().modes)
