@@ -1,8 +1,10 @@
-//! The launcher's 6-DoF flight, around the launcher model
-//! `models/launcher.eom` compiled by the `eom` macro: the simulator that
-//! the studies (`eom-studies`: the `fly` report, stability, dispersion
-//! campaigns) fly.
+//! The launcher's 6-DoF flight around a launcher model: the built-in
+//! `models/launcher.eom` and its compiled layouts (`eom-launcher`), or any
+//! launcher model file derived at run time: the simulator that the studies
+//! (`eom-studies`: the `fly` report, stability, dispersion campaigns) fly.
 //!
+//! * [`model`]: the launcher contract, the model's sizes and offsets
+//!   ([`model::Shape`]) and its equations, compiled or derived;
 //! * [`scenario`]: the TOML scenario and its checks;
 //! * [`environment`]: US Standard Atmosphere 1976, WGS-84 gravity with J2
 //!   and rotation, wind profile and gusts;
@@ -10,8 +12,8 @@
 //! * [`propulsion`], [`aerodynamics`]: engine and aerodynamic forces;
 //! * [`guidance`], [`control`]: the commanded attitude and the gimbal law;
 //!   [`closed_loop`]: the loop outside the model, generic in the scalar;
-//! * [`sim`]: one flight as a first-order system around the compiled
-//!   launcher model ([`launcher`], the `eom-launcher` crate); [`slosh`]: the
+//! * [`sim`]: one flight as a first-order system around its launcher
+//!   model ([`launcher`]: the compiled ones, the `eom-launcher` crate); [`slosh`]: the
 //!   liquid's loads on the structure (hinge load, frozen-liquid reaction,
 //!   sloshing part); [`guard`]: the limits a flight stops at;
 //! * [`run`]: the design flight and one case flown; [`history`]: a flight's

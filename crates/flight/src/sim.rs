@@ -1,9 +1,9 @@
-//! One flight: the compiled launcher model driven by the environment,
+//! One flight: a launcher model ([`crate::model`]) driven by the environment,
 //! propulsion, aerodynamics, guidance and control, as a first-order system.
 //!
 //! State: the launcher model's coordinates (position in the site's NED
-//! frame, m; attitude quaternion, body → NED; slosh angles ψ_z[j,k],
-//! ψ_y[j,k], rad; bending coordinates η, m) and velocities (u, v, w in m/s
+//! frame, m; attitude quaternion, body → NED; slosh angles `ψ_z[j,k]`,
+//! `ψ_y[j,k]`, rad; bending coordinates η, m) and velocities (u, v, w in m/s
 //! and p, q, r in rad/s, body axes; the angle and modal rates), then the
 //! control engine's gimbal angles δp, δy (rad) and the integrated attitude
 //! errors (rad s).

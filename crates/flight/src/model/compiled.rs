@@ -1,8 +1,8 @@
 //! A launcher model compiled by the macro, behind [`Equations`]: the flat
 //! [`Values`] read into the generated structs (`eom_runtime::layout::Flat`),
 //! the generated `dynamics` and `solve_mass`, and its `jacobian_terms`
-//! (generated with `linearize`, an inherent function: [`compiled!`] names
-//! it for one model type).
+//! (generated with `linearize`, an inherent function: the crate's
+//! `compiled!` macro names it for one model type).
 
 use super::contract::{ContractError, Shape};
 use super::equations::{Equations, Terms, Values, lock};
@@ -31,7 +31,8 @@ pub struct Compiled<M: Model<NQ, NV>, const NQ: usize, const NV: usize> {
 
 impl<M: Model<NQ, NV>, const NQ: usize, const NV: usize> Compiled<M, NQ, NV> {
     /// The model with its generated `layout`, checked against the launcher
-    /// contract, and its Jacobian terms `terms` ([`compiled!`]).
+    /// contract, and its Jacobian terms `terms` (the crate's `compiled!`
+    /// macro writes them for a model type).
     pub fn new(layout: &Layout, terms: TermsFn<M, NQ, NV>) -> Result<Self, ContractError> {
         let shape = Shape::new(M::NAME, layout, M::NORM_GROUPS)?;
         Ok(Compiled { shape, terms, model: PhantomData })
