@@ -101,15 +101,15 @@ fn fly(c: &mut Criterion) {
     // read into the generated structs, the mass matrix locked, the solve)
     v.u[flight.shape().loads[0]] = 370e3;
     v.u[flight.shape().gravity[2]] = 9.8;
-    let (mut rates, mut acc) = (vec![0.0; nq], vec![0.0; nv]);
+    let mut out = vec![0.0; nq + nv];
     let none = vec![false; nv];
     g.bench_function("model/equations", |b| {
         b.iter(|| {
             flight
                 .model()
                 .equations()
-                .accelerations(black_box(t), &x[..nq], &x[nq..nq + nv], black_box(&v), &none, &mut rates, &mut acc)
-                .map(|_| acc[0])
+                .accelerations(black_box(t), &x[..nq], &x[nq..nq + nv], black_box(&v), &none, &mut out)
+                .map(|_| out[nq])
         })
     });
     g.bench_function("schedule", |b| b.iter(|| flight.schedule().at(black_box(t)).len()));

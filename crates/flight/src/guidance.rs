@@ -158,10 +158,8 @@ impl Table {
         if self.gains.is_empty() {
             return None;
         }
-        let s = (t / self.step).max(0.0);
-        let k = (s.floor() as usize).min(self.gains.len() - 1);
-        let (a, b) = (self.gains[k], self.gains[(k + 1).min(self.gains.len() - 1)]);
-        let f = (s - k as f64).min(1.0);
+        let (k, k1, f) = self.bracket(t, self.gains.len());
+        let (a, b) = (self.gains[k], self.gains[k1]);
         let mix = |x: f64, y: f64| x + f * (y - x);
         Some(crate::control::Gains {
             attitude: mix(a.attitude, b.attitude),
@@ -170,12 +168,19 @@ impl Table {
         })
     }
 
+    /// Where `t` falls among `n` samples at `0, step, 2 step, …`: the
+    /// samples `k`, `k + 1` on either side (the last twice past the end)
+    /// and the fraction `f` of the way from the first to the second.
+    fn bracket(&self, t: f64, n: usize) -> (usize, usize, f64) {
+        let s = (t / self.step).max(0.0);
+        let k = (s.floor() as usize).min(n.saturating_sub(1));
+        (k, (k + 1).min(n - 1), (s - k as f64).min(1.0))
+    }
+
     /// The command at `t`.
     pub fn at(&self, t: f64) -> PitchCommand {
-        let s = (t / self.step).max(0.0);
-        let k = (s.floor() as usize).min(self.samples.len().saturating_sub(1));
-        let (a, b) = (self.samples[k], self.samples[(k + 1).min(self.samples.len() - 1)]);
-        let f = (s - k as f64).min(1.0);
+        let (k, k1, f) = self.bracket(t, self.samples.len());
+        let (a, b) = (self.samples[k], self.samples[k1]);
         PitchCommand { theta: a.theta + f * (b.theta - a.theta), rate: a.rate + f * (b.rate - a.rate) }
     }
 }

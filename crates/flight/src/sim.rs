@@ -313,9 +313,8 @@ impl Flight {
         // model parameters, rates and inputs
         self.parameters_into(row, d.axial_acceleration.max(1.0), v);
         self.inputs_into(&lp, &g_ned, &mut v.u);
-        self.model_state_into(x, &lp, qv, wv);
-        let (rates, rest) = dx.split_at_mut(nq);
-        self.model.equations().accelerations(t, qv, wv, v, &self.locked, rates, &mut rest[..nv])?;
+        self.model_state_into(x, Some(&lp), qv, wv);
+        self.model.equations().accelerations(t, qv, wv, v, &self.locked, dx)?;
         let (dp, di) = (sh.delta_p(), sh.integral());
         dx[dp..dp + 2].copy_from_slice(&lp.delta_rate);
         dx[di..di + 2].copy_from_slice(&lp.integral_rate);
@@ -601,24 +600,23 @@ impl Flight {
     /// state; the model sees the unit quaternion (the state's drifts slowly
     /// between renormalizations, see `project`).
     pub fn model_state(&self, x: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let sh = self.shape();
-        let e0 = sh.e0;
-        let att = UnitQuaternion::from_quaternion(Quaternion::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]));
-        let mut qv = x[..sh.nq].to_vec();
-        qv[e0..e0 + 4].copy_from_slice(&[att.w, att.i, att.j, att.k]);
-        (qv, x[sh.nq..sh.nq + sh.nv].to_vec())
+        let (mut qv, mut wv) = (Vec::new(), Vec::new());
+        self.model_state_into(x, None, &mut qv, &mut wv);
+        (qv, wv)
     }
 
     /// [`Flight::model_state`] with the bending coordinates in effect in
     /// the loop's output `lp` (the quasi-static modes' deflection).
     fn model_state_with(&self, x: &[f64], lp: &LoopOutput<f64>) -> (Vec<f64>, Vec<f64>) {
         let (mut qv, mut wv) = (Vec::new(), Vec::new());
-        self.model_state_into(x, lp, &mut qv, &mut wv);
+        self.model_state_into(x, Some(lp), &mut qv, &mut wv);
         (qv, wv)
     }
 
-    /// [`Flight::model_state_with`] into `qv` and `wv`.
-    fn model_state_into(&self, x: &[f64], lp: &LoopOutput<f64>, qv: &mut Vec<f64>, wv: &mut Vec<f64>) {
+    /// [`Flight::model_state`] into `qv` and `wv`, with the bending
+    /// coordinates in effect in `lp` when given
+    /// ([`Flight::model_state_with`]).
+    fn model_state_into(&self, x: &[f64], lp: Option<&LoopOutput<f64>>, qv: &mut Vec<f64>, wv: &mut Vec<f64>) {
         let sh = self.shape();
         let e0 = sh.e0;
         let att = UnitQuaternion::from_quaternion(Quaternion::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]));
@@ -627,9 +625,11 @@ impl Flight {
         qv[e0..e0 + 4].copy_from_slice(&[att.w, att.i, att.j, att.k]);
         wv.clear();
         wv.extend_from_slice(&x[sh.nq..sh.nq + sh.nv]);
-        let nb = sh.bending;
-        qv[sh.eta_y..sh.eta_y + nb].copy_from_slice(&lp.eta_y[..nb]);
-        qv[sh.eta_z..sh.eta_z + nb].copy_from_slice(&lp.eta_z[..nb]);
+        if let Some(lp) = lp {
+            let nb = sh.bending;
+            qv[sh.eta_y..sh.eta_y + nb].copy_from_slice(&lp.eta_y[..nb]);
+            qv[sh.eta_z..sh.eta_z + nb].copy_from_slice(&lp.eta_z[..nb]);
+        }
     }
 
     /// The bending modes treated quasi-statically (by mode index).

@@ -24,6 +24,25 @@ fn fly(sc: &Scenario, case: &str) -> CaseRun {
     fly_case(sc, &c, &st, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The closed loop at `(t, x)` of `case` for the scenario `base` and for
+/// `other` (its edit), both flown with `base`'s pitch programme: each
+/// loop's output and what it held frozen.
+fn loops_at(
+    base: &Scenario,
+    other: &Scenario,
+    case: &str,
+    t: f64,
+    x: &[f64],
+) -> [(eom_flight::closed_loop::LoopOutput<f64>, eom_flight::closed_loop::Frozen); 2] {
+    let c = base.cases.iter().find(|c| c.name == case).cloned().unwrap_or_else(|| panic!("no case {case}"));
+    let st = steering(base).unwrap_or_else(|e| panic!("{e}"));
+    [base, other].map(|sc| {
+        let f = eom_flight::sim::Flight::new(sc, &c, st.clone()).unwrap_or_else(|e| panic!("{e}"));
+        let (frozen, _) = f.frozen(t, x, &f.schedule().at(t));
+        (eom_flight::closed_loop::closed_loop(sc, &frozen, &f.loop_state(x), None), frozen)
+    })
+}
+
 const MAIN: &str = "vacuum_thrust = 340.0e3 # N, assumed\n";
 const MACH: &str = "mach = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.1, 1.2, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]\n";
 
@@ -138,16 +157,9 @@ fn the_mach_tables_act_where_the_mach_number_is() {
         assert!(a[first..].iter().zip(&b[first..]).any(|(x, y)| x != y), "{name} the same above Mach 0.8");
     }
     // the loop at one state, both vehicles
-    let (flight0, x) = eom_flight::run::state_at(&base, "wind", 80.0).unwrap_or_else(|e| panic!("{e}"));
-    let case = base.cases.iter().find(|c| c.name == "wind").cloned().unwrap_or_else(|| panic!("wind"));
-    let flight = eom_flight::sim::Flight::new(&sc, &case, steering(&base).unwrap_or_else(|e| panic!("{e}")))
-        .unwrap_or_else(|e| panic!("{e}"));
-    let at = |f: &eom_flight::sim::Flight, sc: &Scenario| {
-        let s = f.schedule().at(80.0);
-        let (frozen, _) = f.frozen(80.0, &x, &s);
-        (eom_flight::closed_loop::closed_loop(sc, &frozen, &f.loop_state(&x), None), frozen.x_cm)
-    };
-    let ((l0, x_cm), (l1, _)) = (at(&flight0, &base), at(&flight, &sc));
+    let (_, x) = eom_flight::run::state_at(&base, "wind", 80.0).unwrap_or_else(|e| panic!("{e}"));
+    let [(l0, f0), (l1, _)] = loops_at(&base, &sc, "wind", 80.0, &x);
+    let x_cm = f0.x_cm;
     let d = l0.air_data;
     assert!(d.mach > 1.5 && d.alpha.abs() > 1e-3, "Mach {}, α {}", d.mach, d.alpha);
     let qs = d.qbar * a.reference_area;
@@ -283,15 +295,7 @@ fn misalignment_and_offset_turn_and_move_the_thrust() {
     let sh = flight0.shape().clone();
     x[sh.delta_p()] = 0.01;
     x[sh.delta_p() + 1] = -0.004;
-    let case = base.cases.iter().find(|c| c.name == "no_slosh_wind").cloned().unwrap_or_else(|| panic!("case"));
-    let flight = eom_flight::sim::Flight::new(&sc, &case, steering(&base).unwrap_or_else(|e| panic!("{e}")))
-        .unwrap_or_else(|e| panic!("{e}"));
-    let at = |f: &eom_flight::sim::Flight, sc: &Scenario| {
-        let s = f.schedule().at(40.0);
-        let (frozen, _) = f.frozen(40.0, &x, &s);
-        (eom_flight::closed_loop::closed_loop(sc, &frozen, &f.loop_state(&x), None), frozen)
-    };
-    let ((l0, f0), (l1, f1)) = (at(&flight0, &base), at(&flight, &sc));
+    let [(l0, f0), (l1, f1)] = loops_at(&base, &sc, "no_slosh_wind", 40.0, &x);
     let (ep, ey) = (0.2f64.to_radians(), -0.1f64.to_radians());
     let d = nalgebra::Vector3::new(ep.cos() * ey.cos(), -ey.sin(), ep.sin());
     let t1 = f1.thrust.main;

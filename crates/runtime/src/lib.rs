@@ -38,7 +38,7 @@ pub use elimination::Elimination;
 pub use error::{EvalError, SimError, SimErrorKind};
 pub use integrate::{Method, Options, Stats, integrate, integrate_with_steps, same_point};
 pub use layout::Flat;
-pub use linsolve::{Cholesky, solve_spd};
+pub use linsolve::{Cholesky, lock, solve_spd};
 pub use model::{
     Compiled, DRIFT, Dynamics, Energy, JacobianTerms, Model, SINGULARITY_MARGIN, accelerations_planned, groups_drifted,
     kinematic_check, normalize_groups, solve_planned, taylor,

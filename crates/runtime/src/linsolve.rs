@@ -80,6 +80,25 @@ where
     }
 }
 
+/// Holds the velocities in `locked` in `M a = f`, in place: their rows and
+/// columns of `M` (`n × n`, either storage order: the pattern is
+/// symmetric) zeroed, a unit pivot, no force, so their accelerations are
+/// zero and the others solve `M_ff a_f = f_f` (the constrained motion).
+/// An empty `locked` holds none.
+pub fn lock(m: &mut [f64], f: &mut [f64], locked: &[bool]) {
+    let n = f.len();
+    for (i, &l) in locked.iter().enumerate() {
+        if l {
+            for j in 0..n {
+                m[i * n + j] = 0.0;
+                m[j * n + i] = 0.0;
+            }
+            m[i * n + i] = 1.0;
+            f[i] = 0.0;
+        }
+    }
+}
+
 /// Solves `M a = f` for a symmetric positive definite mass matrix by
 /// Cholesky factorization (see [`Cholesky`]); a singular or indefinite `M`
 /// or a non-finite entry is an error, never a silent NaN. Works for static

@@ -173,10 +173,18 @@ impl TapeModel {
     /// and potential energy, the dissipation function and the singularity
     /// measure, in that order.
     pub fn evaluate(&self, syms: &[f64], dx: &mut [f64]) -> Result<[f64; 4], EvalError> {
+        self.evaluate_locked(syms, &[], dx)
+    }
+
+    /// [`TapeModel::evaluate`] with the velocities in `locked` held at zero
+    /// acceleration ([`crate::lock`]: the others solve `M_ff a_f = f_f`).
+    pub fn evaluate_locked(&self, syms: &[f64], locked: &[bool], dx: &mut [f64]) -> Result<[f64; 4], EvalError> {
         let (nq, nv) = (self.nq(), self.nv());
         self.with_values(syms, |v| {
             kinematic_check(v.margin)?;
-            let a = solve_spd(DMatrix::from_row_slice(nv, nv, v.mass), &DVector::from_column_slice(v.forces))?;
+            let (mut m, mut f) = (DMatrix::from_row_slice(nv, nv, v.mass), DVector::from_column_slice(v.forces));
+            crate::lock(m.as_mut_slice(), f.as_mut_slice(), locked);
+            let a = solve_spd(m, &f)?;
             dx[..nq].copy_from_slice(v.rates);
             dx[nq..].copy_from_slice(a.as_slice());
             if let Some(i) = dx.iter().position(|d| !d.is_finite()) {

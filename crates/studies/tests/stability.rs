@@ -34,6 +34,12 @@ fn the_tests_layout_is_the_flights() {
     );
 }
 
+/// A rigid case: calm, liquid locked, structure rigid (the design
+/// flight's, by another name).
+fn rigid_case() -> Case {
+    Case { name: "rigid".into(), ..eom_flight::run::design_case() }
+}
+
 /// The model's mass matrix at `(t, x)` of `f` with values `v`, no velocity
 /// locked.
 fn model_mass(f: &Flight, t: f64, x: &[f64], v: &eom_flight::model::Values) -> nalgebra::DMatrix<f64> {
@@ -321,14 +327,7 @@ fn uncoupled_slosh_frequency_is_that_of_the_pendulum_in_the_axial_acceleration()
 #[test]
 fn open_loop_rigid_root_matches_the_short_period_closed_form() {
     let sc = scenario();
-    let case = &Case {
-        name: "rigid".into(),
-        slosh: false,
-        wind: false,
-        elasticity: false,
-        quasi_static_modes: vec![],
-        tolerance: None,
-    };
+    let case = &rigid_case();
     let nom = &nominal(&sc, case, guidance()).unwrap_or_else(|e| panic!("{e}"));
     let f = flight(case);
     let i = (0..nom.qbar.len()).max_by(|&a, &b| nom.qbar[a].total_cmp(&nom.qbar[b])).unwrap_or(0);
@@ -477,14 +476,7 @@ fn designed_gains_place_the_rigid_pitch_mode() {
         }
         let sc = Scenario::from_toml(&text).unwrap_or_else(|e| panic!("{e:?}"));
         let st = steering(&sc).unwrap_or_else(|e| panic!("{e}"));
-        let case = Case {
-            name: "rigid".into(),
-            slosh: false,
-            wind: false,
-            elasticity: false,
-            quasi_static_modes: vec![],
-            tolerance: None,
-        };
+        let case = rigid_case();
         let nom = nominal(&sc, &case, &st).unwrap_or_else(|e| panic!("{e}"));
         let f = Flight::new(&sc, &case, st.clone()).unwrap_or_else(|e| panic!("{e}"));
         for t in [5.0, 40.0, 75.0, 110.0] {

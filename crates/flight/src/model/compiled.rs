@@ -5,9 +5,9 @@
 //! `compiled!` macro names it for one model type).
 
 use super::contract::{ContractError, Shape};
-use super::equations::{Equations, Terms, Values, lock};
+use super::equations::{Equations, Terms, Values};
 use eom_runtime::layout::{Flat, Layout};
-use eom_runtime::{EvalError, Model, kinematic_check};
+use eom_runtime::{EvalError, Model, kinematic_check, lock};
 use nalgebra::SVector;
 use std::marker::PhantomData;
 
@@ -55,8 +55,7 @@ impl<M: Model<NQ, NV>, const NQ: usize, const NV: usize> Equations for Compiled<
         w: &[f64],
         v: &Values,
         locked: &[bool],
-        rates: &mut [f64],
-        acc: &mut [f64],
+        dx: &mut [f64],
     ) -> Result<(), EvalError> {
         let (p, r, u) = Self::structs(v);
         let (qv, wv) = (SVector::<f64, NQ>::from_column_slice(q), SVector::<f64, NV>::from_column_slice(w));
@@ -66,8 +65,8 @@ impl<M: Model<NQ, NV>, const NQ: usize, const NV: usize> Equations for Compiled<
         // evaluation's memory traffic
         lock(d.mass.as_mut_slice(), d.forces.as_mut_slice(), locked);
         let a = M::solve_mass(&d.mass, &d.forces)?;
-        rates.copy_from_slice(d.rates.as_slice());
-        acc.copy_from_slice(a.as_slice());
+        dx[..NQ].copy_from_slice(d.rates.as_slice());
+        dx[NQ..NQ + NV].copy_from_slice(a.as_slice());
         Ok(())
     }
 

@@ -6,11 +6,11 @@
 //! first use: only the stability analysis needs them).
 
 use super::contract::{ContractError, Shape};
-use super::equations::{Equations, Terms, Values, lock};
+use super::equations::{Equations, Terms, Values};
 use eom_interpreter::interp::{Interpreter, Linearizer};
 use eom_runtime::layout::{Family, Layout};
-use eom_runtime::{EvalError, TapeModel, kinematic_check, solve_spd};
-use nalgebra::{DMatrix, DVector};
+use eom_runtime::{EvalError, TapeModel, lock};
+use nalgebra::DMatrix;
 use std::sync::OnceLock;
 
 /// A derived launcher model.
@@ -116,19 +116,10 @@ impl Equations for Derived {
         w: &[f64],
         v: &Values,
         locked: &[bool],
-        rates: &mut [f64],
-        acc: &mut [f64],
+        dx: &mut [f64],
     ) -> Result<(), EvalError> {
-        let nv = self.shape.nv;
-        self.tape.with_values(&self.symbols(t, q, w, v), |ev| {
-            kinematic_check(ev.margin)?;
-            let (mut m, mut f) = (DMatrix::from_row_slice(nv, nv, ev.mass), DVector::from_column_slice(ev.forces));
-            lock(m.as_mut_slice(), f.as_mut_slice(), locked);
-            let a = solve_spd(m, &f)?;
-            rates.copy_from_slice(ev.rates);
-            acc.copy_from_slice(a.as_slice());
-            Ok(())
-        })
+        let n = self.shape.nq + self.shape.nv;
+        self.tape.evaluate_locked(&self.symbols(t, q, w, v), locked, &mut dx[..n]).map(|_| ())
     }
 
     fn mass(&self, t: f64, q: &[f64], w: &[f64], v: &Values, locked: &[bool]) -> DMatrix<f64> {

@@ -52,13 +52,13 @@ pub trait Equations: Send + Sync {
     /// The model's sizes and offsets.
     fn shape(&self) -> &Shape;
 
-    /// `der(q)` into `rates` (`nq`) and `der(w)` into `acc` (`nv`), the
-    /// velocities marked in `locked` held at zero acceleration: their rows
-    /// and columns of `M` replaced by the identity's and their forces by
-    /// zero ([`lock`]), so that the free accelerations solve `M_ff a_f =
-    /// f_f` (the constrained motion). Fails on a mass matrix that is not
-    /// positive definite or a non-finite result.
-    #[allow(clippy::too_many_arguments)]
+    /// `der(q)` then `der(w)` into `dx` (`nq + nv`), the velocities marked
+    /// in `locked` held at zero acceleration: their rows and columns of `M`
+    /// replaced by the identity's and their forces by zero
+    /// ([`eom_runtime::lock`]), so that the free accelerations solve `M_ff
+    /// a_f = f_f` (the constrained motion). Fails on a kinematic
+    /// singularity, a mass matrix that is not positive definite or a
+    /// non-finite result.
     fn accelerations(
         &self,
         t: f64,
@@ -66,39 +66,21 @@ pub trait Equations: Send + Sync {
         w: &[f64],
         v: &Values,
         locked: &[bool],
-        rates: &mut [f64],
-        acc: &mut [f64],
+        dx: &mut [f64],
     ) -> Result<(), EvalError>;
 
     /// The mass matrix `M` (`nv × nv`) with the velocities in `locked`
-    /// held ([`lock`]).
+    /// held ([`eom_runtime::lock`]).
     fn mass(&self, t: f64, q: &[f64], w: &[f64], v: &Values, locked: &[bool]) -> DMatrix<f64>;
 
     /// [`Terms`] at accelerations `acc`.
     fn jacobian_terms(&self, t: f64, q: &[f64], w: &[f64], v: &Values, acc: &[f64]) -> Result<Terms, EvalError>;
 }
 
-/// Holds the velocities in `locked` in `M a = f`, in place: their rows and
-/// columns of `M` (`n × n`, either storage order: the pattern is
-/// symmetric) zeroed, a unit pivot, no force, so their accelerations are
-/// zero and the others solve `M_ff a_f = f_f`.
-pub fn lock(m: &mut [f64], f: &mut [f64], locked: &[bool]) {
-    let n = f.len();
-    for (i, &l) in locked.iter().enumerate() {
-        if l {
-            for j in 0..n {
-                m[i * n + j] = 0.0;
-                m[j * n + i] = 0.0;
-            }
-            m[i * n + i] = 1.0;
-            f[i] = 0.0;
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use eom_runtime::lock;
 
     /// A locked velocity of a 3 × 3 system: the other two solve their own
     /// 2 × 2 block (by hand: [[4, 1], [1, 3]] a = [1, 2] gives a =

@@ -10,7 +10,7 @@ pub mod derived;
 pub mod equations;
 
 pub use contract::{ContractError, MAX_BENDING, Shape};
-pub use equations::{Equations, Terms, Values, lock};
+pub use equations::{Equations, Terms, Values};
 
 use std::sync::{Arc, OnceLock};
 

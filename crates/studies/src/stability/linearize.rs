@@ -108,8 +108,9 @@ pub fn linearize(flight: &Flight, t: f64, x: &[f64]) -> Result<Linearization, Ev
     let (qv, wv) = flight.model_state(x);
     let eq = flight.model().equations();
     let locked = flight.locked();
-    let (mut rates0, mut acc) = (vec![0.0; nq], vec![0.0; nv]);
-    eq.accelerations(t, &qv, &wv, &v, locked, &mut rates0, &mut acc)?;
+    let mut dx = vec![0.0; nq + nv];
+    eq.accelerations(t, &qv, &wv, &v, locked, &mut dx)?;
+    let acc = &dx[nq..];
     let chol = Cholesky::new(eq.mass(t, &qv, &wv, &v, locked))?;
     // M_ff⁻¹ g_f, the locked rows held at zero
     let solve = |mut g: DVector<f64>| {
@@ -120,7 +121,7 @@ pub fn linearize(flight: &Flight, t: f64, x: &[f64]) -> Result<Linearization, Ev
         }
         chol.solve(&g)
     };
-    let jt = eq.jacobian_terms(t, &qv, &wv, &v, &acc)?;
+    let jt = eq.jacobian_terms(t, &qv, &wv, &v, acc)?;
     // ∂q̂/∂q
     let q = nalgebra::Vector4::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]);
     let qn = q.norm();
