@@ -7,10 +7,12 @@
 //!   n-link pendulum on a cart (`cartN`), the evaluation benchmark compared
 //!   with PyDy and CasADi;
 //! * `states/`: state files for `eom eval` / `eom simulate`;
+//! * [`outflow`]: a tank's outflow against time and the mass it drained;
 //! * [`tank`]: the equivalent pendulum model of a cylindrical tank (Eq. 1).
 //! * [`vehicle`]: mass properties of a launcher of cylinders with draining
 //!   tanks, and their time derivatives, for the launcher model.
 
+pub mod outflow;
 pub mod tank;
 pub mod vehicle;
 

@@ -25,6 +25,7 @@
 //! differences), which is what the model's `m(t)`, `ms(t)`, `L(t, 2)`,
 //! `x0(t, 2)` need.
 
+pub use crate::outflow::{Outflow, OutflowError};
 use crate::tank::{INERTIA_SERIES_TERMS, InertiaSeries, TankError, fixed_pitch_inertia_of, j1_prime_zeros, mode_of};
 use num_dual::{Dual2_64, DualNum};
 use std::f64::consts::PI;
@@ -44,7 +45,7 @@ pub struct Cylinder {
     pub inner_radius: f64,
 }
 
-/// A cylindrical tank with a flat bottom, draining at a constant mass rate.
+/// A cylindrical tank with a flat bottom, draining by its outflow.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DrainingTank {
     /// Inner diameter, m.
@@ -57,8 +58,8 @@ pub struct DrainingTank {
     pub density: f64,
     /// Liquid mass at t = 0, kg.
     pub liquid_mass: f64,
-    /// Mass flow out of the tank, kg/s (≥ 0).
-    pub flow: f64,
+    /// Mass flow out of the tank against time, kg/s (≥ 0).
+    pub flow: Outflow,
 }
 
 /// What is wrong with a vehicle description or an evaluation time.
@@ -188,7 +189,9 @@ impl Vehicle {
             check(format!("tank {j} height"), t.height, true)?;
             check(format!("tank {j} density"), t.density, true)?;
             check(format!("tank {j} liquid mass"), t.liquid_mass, true)?;
-            check(format!("tank {j} flow"), t.flow, false)?;
+            for f in t.flow.flows() {
+                check(format!("tank {j} flow"), *f, false)?;
+            }
             finite(format!("tank {j} bottom"), t.bottom)?;
             let fill = t.liquid_mass / (t.density * PI * t.diameter * t.diameter / 4.0);
             if fill > t.height {
@@ -223,7 +226,8 @@ impl Vehicle {
     }
 
     /// Mass properties at time `t`, s (see the module documentation). A
-    /// tank's liquid is `m_liq(0) − flow · t`; a tank that is empty, or too
+    /// tank's liquid is `m_liq(0) − m_d(t)`, less the mass its outflow has
+    /// drained ([`Outflow::drained`]); a tank that is empty, or too
     /// shallow for its modes, is an error naming the tank and the time.
     pub fn at<D: DualNum<Primitive = f64> + Copy>(&self, t: D) -> Result<MassProperties<D>, VehicleError> {
         let zero = D::from(0.0);
@@ -245,7 +249,7 @@ impl Vehicle {
         let mut bobs: Vec<Vec<(D, D, D)>> = Vec::with_capacity(self.tanks.len()); // (mass, length, X hinge)
         for (j, tank) in self.tanks.iter().enumerate() {
             let r = tank.diameter / 2.0;
-            let m_f = t * (-tank.flow) + tank.liquid_mass;
+            let m_f = -tank.flow.drained(t) + tank.liquid_mass;
             if m_f.re() <= 0.0 {
                 return Err(VehicleError::Empty { tank: j, t: t.re() });
             }

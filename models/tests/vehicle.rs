@@ -4,7 +4,7 @@
 //! finite differences.
 
 use eom_models::tank::{Damping, Tank};
-use eom_models::vehicle::{Cylinder, DrainingTank, MassProperties, Vehicle, VehicleError};
+use eom_models::vehicle::{Cylinder, DrainingTank, MassProperties, Outflow, Vehicle, VehicleError};
 
 /// A two-tank vehicle shaped like the paper's (1.3 m tanks, the Eq. 35
 /// propellant masses at UDMH and N2O4 densities; the rest plausible).
@@ -15,8 +15,22 @@ fn vehicle() -> Vehicle {
         Cylinder { mass: 7_135.0, start: 15.5, length: 6.0, outer_radius: 0.65, inner_radius: 0.0 },
     ];
     let tanks = vec![
-        DrainingTank { diameter: 1.3, bottom: 2.0, height: 5.5, density: 793.0, liquid_mass: 5_512.0, flow: 45.93 },
-        DrainingTank { diameter: 1.3, bottom: 7.8, height: 7.5, density: 1_443.0, liquid_mass: 13_779.0, flow: 114.83 },
+        DrainingTank {
+            diameter: 1.3,
+            bottom: 2.0,
+            height: 5.5,
+            density: 793.0,
+            liquid_mass: 5_512.0,
+            flow: Outflow::constant(45.93),
+        },
+        DrainingTank {
+            diameter: 1.3,
+            bottom: 7.8,
+            height: 7.5,
+            density: 1_443.0,
+            liquid_mass: 13_779.0,
+            flow: Outflow::constant(114.83),
+        },
     ];
     Vehicle::new(structure, tanks, 3).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -139,7 +153,7 @@ fn a_deep_tanks_hinge_follows_its_free_surface() {
     let v = vehicle();
     let p = v.with_rates(0.0).unwrap_or_else(|e| panic!("{e}"));
     let tank = &v.tanks()[1]; // N2O4: h = 7.2 m, h/d = 5.6
-    let hdot = -tank.flow / (tank.density * std::f64::consts::PI * tank.diameter * tank.diameter / 4.0);
+    let hdot = -tank.flow.rate(0.0) / (tank.density * std::f64::consts::PI * tank.diameter * tank.diameter / 4.0);
     close(p.fill_height[1].v1, hdot, 1e-13, "surface rate");
     for b in &p.slosh[1] {
         close(b.hinge.v1 + p.center_of_mass.v1, hdot, 1e-9, "hinge follows the surface");

@@ -126,7 +126,13 @@ mod tests {
         use crate::scenario::{ControlEngine, MainEngine};
         let p = Propulsion {
             position: 0.5,
-            main: MainEngine { vacuum_thrust: 340e3, exit_area: 0.25, thrust_curve: None, misalignment_deg: [0.0; 2] },
+            main: MainEngine {
+                vacuum_thrust: 340e3,
+                exit_area: 0.25,
+                thrust_curve: None,
+                mass_flow_curve: None,
+                misalignment_deg: [0.0; 2],
+            },
             offset: [0.0; 2],
             mass_flow: None,
             mixture_ratio: None,
@@ -134,6 +140,7 @@ mod tests {
                 vacuum_thrust: 60e3,
                 exit_area: 0.05,
                 thrust_curve: None,
+                mass_flow_curve: None,
                 max_angle_deg: 10.0,
                 max_rate_deg: 20.0,
                 time_constant: 0.05,

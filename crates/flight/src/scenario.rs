@@ -8,6 +8,7 @@
 
 use crate::environment::wind::Wind;
 use crate::model::LauncherModel;
+use eom_models::vehicle::Outflow;
 use serde::{Deserialize, Serialize};
 
 /// A scenario.
@@ -130,6 +131,10 @@ pub struct TankSpec {
     /// ([`Scenario::tank_flow`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flow: Option<f64>,
+    /// Mass flow out of the tank against time (optional; instead of
+    /// `flow`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow_curve: Option<FlowCurve>,
     /// The propellant it holds (optional): a tank without a `flow` drains
     /// its share of the engines' `propulsion.mass_flow` by
     /// `propulsion.mixture_ratio`.
@@ -137,6 +142,24 @@ pub struct TankSpec {
     pub propellant: Option<Propellant>,
     /// Slosh damping ratio of every mode (baffles).
     pub damping_ratio: f64,
+}
+
+/// A mass flow against time, kg/s: linear between the points, holding the
+/// end values beyond them ([`eom_models::vehicle::Outflow`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlowCurve {
+    /// Times from lift-off, s, increasing.
+    pub times: Vec<f64>,
+    /// Mass flow at those times, kg/s, not negative.
+    pub mass_flow: Vec<f64>,
+}
+
+impl FlowCurve {
+    /// The outflow it describes (the scenario's check has passed).
+    fn outflow(&self) -> Outflow {
+        Outflow::table(self.times.clone(), self.mass_flow.clone()).unwrap_or_else(|_| Outflow::constant(f64::NAN))
+    }
 }
 
 /// What a tank holds.
@@ -183,6 +206,11 @@ pub struct MainEngine {
     /// Vacuum thrust against time (optional; replaces `vacuum_thrust`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrust_curve: Option<ThrustCurve>,
+    /// The engine's propellant flow against time (optional; for tanks
+    /// that drain their share of the engines' flow, instead of
+    /// `propulsion.mass_flow`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_flow_curve: Option<FlowCurve>,
     /// Misalignment of the thrust line, degrees: pitch (turning it toward
     /// +z, as a positive pitch gimbal angle) and yaw (toward −y, as a
     /// positive yaw gimbal angle). Optional, default none.
@@ -218,6 +246,11 @@ pub struct ControlEngine {
     /// Vacuum thrust against time (optional; replaces `vacuum_thrust`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrust_curve: Option<ThrustCurve>,
+    /// The engine's propellant flow against time (optional; for tanks
+    /// that drain their share of the engines' flow, instead of
+    /// `propulsion.mass_flow`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_flow_curve: Option<FlowCurve>,
     /// Gimbal angle limit, degrees.
     pub max_angle_deg: f64,
     /// Gimbal rate limit, degrees/s.
@@ -233,7 +266,7 @@ pub struct Propulsion {
     /// `X` of the engines' thrust point (gimbal), m.
     pub position: f64,
     /// The engines' propellant flow, kg/s (optional: for tanks that drain
-    /// their share of it).
+    /// their share of it; or the engines' `mass_flow_curve`s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_flow: Option<f64>,
     /// Oxidizer to fuel mass ratio `r` of that flow (optional, as
@@ -612,6 +645,22 @@ impl Check {
             self.fail(format!("{key}[{i}]"), format!("a value above the previous one, {}", v[i - 1]), v[i]);
         }
     }
+    /// A curve against time: `key.times` from 0 and increasing,
+    /// `key.name` as many values, none negative.
+    fn curve(&mut self, key: &str, times: &[f64], name: &str, values: &[f64]) {
+        let times_key = format!("{key}.times");
+        self.increasing(&times_key, times);
+        if let Some(&t) = times.first() {
+            self.non_negative(&format!("{times_key}[0]"), t);
+        }
+        self.same_length(&format!("{key}.{name}"), values, &times_key, times.len());
+        for (i, f) in values.iter().enumerate() {
+            self.non_negative(&format!("{key}.{name}[{i}]"), *f);
+        }
+    }
+    fn flow_curve(&mut self, key: &str, curve: &FlowCurve) {
+        self.curve(key, &curve.times, "mass_flow", &curve.mass_flow);
+    }
     fn same_length(&mut self, key: &str, v: &[f64], other: &str, n: usize) {
         if v.len() != n {
             self.fail(key, format!("{n} values, one per entry of `{other}`"), format!("{} values", v.len()));
@@ -673,31 +722,51 @@ impl Scenario {
             .unwrap_or(builtin)
     }
 
-    /// The mass flow out of tank `j`, kg/s: its own `flow`, or its share
-    /// of the engines' flow `ṁ` (`propulsion.mass_flow`) by the mixture
-    /// ratio `r`: the oxidizer `ṁ r/(1 + r)`, the fuel `ṁ/(1 + r)`, split
-    /// among the tanks of that propellant without a flow of their own in
-    /// proportion to their loads (so that they empty together), less the
-    /// flows the others of that propellant give. NaN where the scenario
-    /// does not say (`check` reports it).
-    pub fn tank_flow(&self, j: usize) -> f64 {
+    /// The mass flow out of tank `j` against time, kg/s: its own `flow` or
+    /// `flow_curve`, or its share of the engines' flow `ṁ(t)`
+    /// ([`Scenario::engines_flow`]) by the mixture ratio `r`: the oxidizer
+    /// `ṁ r/(1 + r)`, the fuel `ṁ/(1 + r)`, split among the tanks of that
+    /// propellant without a flow of their own in proportion to their loads
+    /// (so that they empty together), less the flows the others of that
+    /// propellant give. NaN where the scenario does not say (`check`
+    /// reports it).
+    pub fn tank_flow(&self, j: usize) -> Outflow {
         let tanks = &self.vehicle.tanks;
+        let own = |t: &TankSpec| match (t.flow, &t.flow_curve) {
+            (Some(f), _) => Some(Outflow::constant(f)),
+            (None, Some(c)) => Some(c.outflow()),
+            (None, None) => None,
+        };
         let t = &tanks[j];
-        if let Some(flow) = t.flow {
+        if let Some(flow) = own(t) {
             return flow;
         }
-        let (Some(prop), Some(m), Some(r)) = (t.propellant, self.propulsion.mass_flow, self.propulsion.mixture_ratio)
-        else {
-            return f64::NAN;
+        let (Some(prop), Some(m), Some(r)) = (t.propellant, self.engines_flow(), self.propulsion.mixture_ratio) else {
+            return Outflow::constant(f64::NAN);
         };
-        let total = match prop {
-            Propellant::Oxidizer => m * r / (1.0 + r),
-            Propellant::Fuel => m / (1.0 + r),
+        let share = match prop {
+            Propellant::Oxidizer => r / (1.0 + r),
+            Propellant::Fuel => 1.0 / (1.0 + r),
         };
         let same = || tanks.iter().filter(|o| o.propellant == Some(prop));
-        let given: f64 = same().filter_map(|o| o.flow).sum();
-        let load: f64 = same().filter(|o| o.flow.is_none()).map(|o| o.liquid_mass).sum();
-        (total - given) * t.liquid_mass / load
+        let given = same().filter_map(own).fold(Outflow::constant(0.0), |a, b| a.combine(1.0, &b, 1.0));
+        let load: f64 = same().filter(|o| own(o).is_none()).map(|o| o.liquid_mass).sum();
+        m.combine(share * t.liquid_mass / load, &given, -t.liquid_mass / load)
+    }
+
+    /// The engines' propellant flow, kg/s against time: `propulsion.mass_flow`,
+    /// or the sum of the engines' `mass_flow_curve`s (those given); `None`
+    /// without either.
+    pub fn engines_flow(&self) -> Option<Outflow> {
+        let p = &self.propulsion;
+        if let Some(m) = p.mass_flow {
+            return Some(Outflow::constant(m));
+        }
+        [&p.main.mass_flow_curve, &p.control.mass_flow_curve]
+            .into_iter()
+            .flatten()
+            .map(FlowCurve::outflow)
+            .reduce(|a, b| a.combine(1.0, &b, 1.0))
     }
 
     /// The sizes the scenario must have for its model, as the refusal
@@ -777,15 +846,19 @@ impl Scenario {
             c.positive(&k("height"), t.height);
             c.positive(&k("density"), t.density);
             c.positive(&k("liquid_mass"), t.liquid_mass);
-            match (t.flow, t.propellant, self.propulsion.mass_flow, self.propulsion.mixture_ratio) {
-                (Some(flow), _, _, _) => c.non_negative(&k("flow"), flow),
-                (None, Some(_), Some(_), Some(_)) => {}
-                (None, Some(_), _, _) => c.fail(
+            let engines = self.engines_flow().is_some();
+            match (t.flow, &t.flow_curve, t.propellant, engines, self.propulsion.mixture_ratio) {
+                (Some(_), Some(_), ..) => c.fail(k("flow_curve"), "either flow or flow_curve", "both"),
+                (Some(flow), None, ..) => c.non_negative(&k("flow"), flow),
+                (None, Some(curve), ..) => c.flow_curve(&k("flow_curve"), curve),
+                (None, None, Some(_), true, Some(_)) => {}
+                (None, None, Some(_), ..) => c.fail(
                     k("flow"),
-                    "a flow, or propulsion.mass_flow and propulsion.mixture_ratio for its propellant's share",
+                    "a flow, or propulsion.mass_flow (or the engines' mass_flow_curve) and \
+                     propulsion.mixture_ratio for its propellant's share",
                     "none",
                 ),
-                (None, None, _, _) => {
+                (None, None, None, ..) => {
                     c.fail(k("flow"), "a flow, or a propellant to drain its share of the engines' flow", "none")
                 }
             }
@@ -817,20 +890,48 @@ impl Scenario {
                 );
             }
             let flow = self.tank_flow(j);
-            if flow * f.duration >= t.liquid_mass {
-                c.fail(
-                    k("flow"),
+            let key = if t.flow_curve.is_some() { k("flow_curve") } else { k("flow") };
+            match (t.flow, flow.drained(f.duration)) {
+                (Some(rate), drained) if drained >= t.liquid_mass => c.fail(
+                    key,
                     format!(
                         "less than liquid_mass / flight.duration = {:.4} kg/s (the tank must not run dry)",
                         t.liquid_mass / f.duration
                     ),
-                    flow,
+                    rate,
+                ),
+                (None, drained) if drained >= t.liquid_mass => c.fail(
+                    key,
+                    format!(
+                        "a flow that drains less than liquid_mass = {} kg by flight.duration (the tank must not run dry)",
+                        t.liquid_mass
+                    ),
+                    format!("{drained:.1} kg drained"),
+                ),
+                _ => {}
+            }
+            if let Some(i) = flow.flows().iter().position(|x| *x < 0.0) {
+                c.fail(
+                    k("propellant"),
+                    "a share of the engines' flow that is not negative (the other tanks of its propellant \
+                     drain more than the share)",
+                    format!("{:.3} kg/s at {} s", flow.flows()[i], flow.times()[i]),
                 );
             }
         }
         let p = &self.propulsion;
         if let Some(m) = p.mass_flow {
             c.positive("propulsion.mass_flow", m);
+        }
+        for (key, curve) in [
+            ("propulsion.main.mass_flow_curve", &p.main.mass_flow_curve),
+            ("propulsion.control.mass_flow_curve", &p.control.mass_flow_curve),
+        ] {
+            let Some(curve) = curve else { continue };
+            c.flow_curve(key, curve);
+            if p.mass_flow.is_some() {
+                c.fail(key, "either propulsion.mass_flow (the engines' flow) or the engines' curves", "both");
+            }
         }
         if let Some(r) = p.mixture_ratio {
             c.positive("propulsion.mixture_ratio", r);
@@ -848,12 +949,7 @@ impl Scenario {
             ("propulsion.control.thrust_curve", &p.control.thrust_curve),
         ] {
             let Some(curve) = curve else { continue };
-            c.increasing(&format!("{key}.times"), &curve.times);
-            let n = curve.times.len();
-            c.same_length(&format!("{key}.vacuum_thrust"), &curve.vacuum_thrust, &format!("{key}.times"), n);
-            for (i, f) in curve.vacuum_thrust.iter().enumerate() {
-                c.non_negative(&format!("{key}.vacuum_thrust[{i}]"), *f);
-            }
+            c.curve(key, &curve.times, "vacuum_thrust", &curve.vacuum_thrust);
         }
         c.non_negative("propulsion.main.exit_area", p.main.exit_area);
         c.positive("propulsion.control.vacuum_thrust", p.control.vacuum_thrust);

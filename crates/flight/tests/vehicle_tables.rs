@@ -327,7 +327,7 @@ fn tanks_drain_their_share_of_the_engines_flow() {
         ("position = 0.5 ", &format!("mass_flow = {}\nmixture_ratio = {}\nposition = 0.5 ", ox + fuel, ox / fuel)),
     ]);
     assert_eq!(shares.vehicle.tanks[0].flow, None);
-    assert!((shares.tank_flow(0) - ox).abs() < 1e-9 && (shares.tank_flow(1) - fuel).abs() < 1e-9);
+    assert!((shares.tank_flow(0).rate(0.0) - ox).abs() < 1e-9 && (shares.tank_flow(1).rate(0.0) - fuel).abs() < 1e-9);
     let (a, b) = (fly(&scenario(&[]), "wind"), fly(&shares, "wind"));
     let e = a.column("mass_kg").iter().zip(&b.column("mass_kg")).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     assert!(e < 1e-6, "mass differs by {e} kg");
@@ -337,11 +337,80 @@ fn tanks_drain_their_share_of_the_engines_flow() {
     let (m, r) = (sc.propulsion.mass_flow.unwrap_or(f64::NAN), sc.propulsion.mixture_ratio.unwrap_or(f64::NAN));
     let loads: Vec<f64> = sc.vehicle.tanks.iter().map(|t| t.liquid_mass).collect();
     let ox_share = m * r / (1.0 + r);
-    assert!((sc.tank_flow(0) - ox_share * loads[0] / (loads[0] + loads[1])).abs() < 1e-12);
-    assert!((sc.tank_flow(1) - ox_share * loads[1] / (loads[0] + loads[1])).abs() < 1e-12);
-    assert!((sc.tank_flow(2) - m / (1.0 + r)).abs() < 1e-12);
+    assert!((sc.tank_flow(0).rate(0.0) - ox_share * loads[0] / (loads[0] + loads[1])).abs() < 1e-12);
+    assert!((sc.tank_flow(1).rate(0.0) - ox_share * loads[1] / (loads[0] + loads[1])).abs() < 1e-12);
+    assert!((sc.tank_flow(2).rate(0.0) - m / (1.0 + r)).abs() < 1e-12);
     // a tank with neither a flow nor a propellant is refused
     let text = PAPER_SCENARIO.replacen("flow = 113.68 ", "#", 1);
     let errs = Scenario::from_toml(&text).err().unwrap_or_default();
     assert!(errs.iter().any(|e| e.to_string().contains("vehicle.tanks[0].flow")), "{errs:?}");
+}
+
+/// Flows against time: the engines' flow as two curves (a main engine
+/// throttled from 150 to 120 kg/s over 40–80 s, a control engine at a
+/// constant 9.154 kg/s), shared by the paper's two tanks at its mixture
+/// ratio. Each tank's liquid at any time is its load less its share of
+/// the integral of the sum, by hand (trapezoids of the linear pieces), in
+/// the mass model and in the flown total mass; a tank's own curve drains
+/// as written.
+#[test]
+fn flow_curves_drain_their_integral() {
+    let (ox, fuel) = (113.68, 45.474);
+    let r = ox / fuel;
+    let sc = scenario(&[
+        ("flow = 113.68 ", "propellant = \"oxidizer\"\n#"),
+        ("flow = 45.474 ", "propellant = \"fuel\"\n#"),
+        ("position = 0.5 ", &format!("mixture_ratio = {r}\nposition = 0.5 ")),
+        (
+            MAIN,
+            "vacuum_thrust = 340.0e3\nmass_flow_curve = { times = [0.0, 40.0, 80.0], mass_flow = [150.0, 150.0, 120.0] }\n",
+        ),
+        ("time_constant = 0.05", "time_constant = 0.05\nmass_flow_curve = { times = [0.0], mass_flow = [9.154] }"),
+    ]);
+    // the engines' flow integrated by hand
+    let engines = |t: f64| -> f64 {
+        let main = if t <= 40.0 {
+            150.0 * t
+        } else if t <= 80.0 {
+            let tau = t - 40.0;
+            6000.0 + 150.0 * tau - 30.0 / 80.0 * tau * tau
+        } else {
+            6000.0 + 40.0 * 135.0 + 120.0 * (t - 80.0)
+        };
+        main + 9.154 * t
+    };
+    let v = eom_flight::vehicle::mass_model(&sc).unwrap_or_else(|e| panic!("{e}"));
+    let loads = [sc.vehicle.tanks[0].liquid_mass, sc.vehicle.tanks[1].liquid_mass];
+    for t in [0.0, 20.0, 55.0, 80.0, 100.0, 120.0] {
+        let p = v.with_rates(t).unwrap_or_else(|e| panic!("{e}"));
+        let want = [loads[0] - engines(t) * r / (1.0 + r), loads[1] - engines(t) / (1.0 + r)];
+        for (j, (m, w)) in p.liquid_mass.iter().zip(want).enumerate() {
+            assert!((m.re - w).abs() < 1e-9, "tank {j} at {t} s: {} vs {w}", m.re);
+        }
+    }
+    let run = fly(&sc, "no_slosh");
+    let (time, mass) = (run.column("time_s"), run.column("mass_kg"));
+    let dry = fly(&scenario(&[]), "no_slosh").column("mass_kg")[0] - loads[0] - loads[1];
+    for (t, m) in time.iter().zip(&mass).step_by(400) {
+        let want = dry + loads[0] + loads[1] - engines(*t);
+        assert!((m - want).abs() < 1e-6, "{m} kg at {t} s, {want} by hand");
+    }
+    // a tank's own curve, and one that runs dry, refused with its key
+    let own = scenario(&[("flow = 45.474 ", "flow_curve = { times = [0.0, 120.0], mass_flow = [40.0, 50.0] }\n#")]);
+    let p = eom_flight::vehicle::mass_model(&own).and_then(|v| v.with_rates(60.0)).unwrap_or_else(|e| panic!("{e}"));
+    assert!((p.liquid_mass[1].re - (loads[1] - (40.0 * 60.0 + 60.0 * 60.0 / 24.0))).abs() < 1e-9);
+    let text = PAPER_SCENARIO.replacen(
+        "flow = 45.474 ",
+        "flow_curve = { times = [0.0, 60.0], mass_flow = [40.0, 60.0] }\n#",
+        1,
+    );
+    let errs = Scenario::from_toml(&text).err().unwrap_or_default();
+    assert!(
+        errs.iter().any(|e| e.to_string().contains("vehicle.tanks[1].flow_curve") && e.to_string().contains("run dry")),
+        "{errs:?}"
+    );
+    let text =
+        PAPER_SCENARIO.replacen("flow = 45.474 ", "flow_curve = { times = [0.0, 60.0], mass_flow = [40.0] }\n#", 1);
+    let errs = Scenario::from_toml(&text).err().unwrap_or_default();
+    assert!(errs.iter().any(|e| e.to_string().contains("vehicle.tanks[1].flow_curve.mass_flow")), "{errs:?}");
 }
