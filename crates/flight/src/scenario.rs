@@ -346,6 +346,37 @@ pub struct ModeTable {
     /// Damping ratio (optional: `bending.damping_ratio`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping_ratio: Option<f64>,
+    /// Flight time of this table's fill, s (optional, default 0: lift-off);
+    /// its frequency is `bending.frequencies_hz`'s.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub time: f64,
+    /// The mode at later fills (optional): the flight blends the tables
+    /// linearly in time between fills (`crate::vehicle::bending`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fills: Vec<ModeFill>,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+/// A bending mode at a later fill: its table at the stations of the mode's
+/// first table, normalized as that one is (the same sign and end value).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModeFill {
+    /// Flight time, s, after the previous fill's.
+    pub time: f64,
+    /// Natural frequency at that time, Hz.
+    pub frequency_hz: f64,
+    /// `φ` at the stations, m/m.
+    pub shape: Vec<f64>,
+    /// `dφ/dX` at the stations, 1/m.
+    pub slope: Vec<f64>,
+    /// Generalized mass, kg (given here if and only if the first table
+    /// gives it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generalized_mass: Option<f64>,
 }
 
 /// Which guidance law flies the ascent (see [`crate::guidance`]).
@@ -1026,6 +1057,28 @@ impl Scenario {
                 }
                 if let Some(g) = m.generalized_mass {
                     c.positive(&k("generalized_mass"), g);
+                }
+                c.non_negative(&k("time"), m.time);
+                let mut before = (k("time"), m.time);
+                for (n, f) in m.fills.iter().enumerate() {
+                    let kf = |x: &str| k(&format!("fills[{n}].{x}"));
+                    if c.finite(&kf("time"), f.time) && f.time <= before.1 {
+                        c.fail(kf("time"), format!("a time after {} = {} s", before.0, before.1), f.time);
+                    }
+                    before = (kf("time"), f.time);
+                    c.positive(&kf("frequency_hz"), f.frequency_hz);
+                    c.same_length(&kf("shape"), &f.shape, &k("stations"), m.stations.len());
+                    c.same_length(&kf("slope"), &f.slope, &k("stations"), m.stations.len());
+                    match (m.generalized_mass, f.generalized_mass) {
+                        (_, Some(g)) => c.positive(&kf("generalized_mass"), g),
+                        (Some(_), None) => {
+                            c.fail(kf("generalized_mass"), "a generalized mass, as the first table's", "none")
+                        }
+                        (None, None) => {}
+                    }
+                    if m.generalized_mass.is_none() && f.generalized_mass.is_some() {
+                        c.fail(kf("generalized_mass"), "none, as the first table (or one there too)", "a mass");
+                    }
                 }
                 if let Some(z) = m.damping_ratio {
                     c.within(&k("damping_ratio"), z, 0.0, 1.0);

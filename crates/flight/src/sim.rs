@@ -54,7 +54,7 @@ use crate::model::{LauncherModel, MAX_BENDING, Shape, Values};
 use crate::propulsion::{self, Thrust};
 use crate::scenario::{Case, Scenario};
 use crate::slosh::{self, Bob, BodyMotion, Rates, SloshLoads};
-use crate::vehicle::beam::Mode;
+use crate::vehicle::bending::BendingMode;
 use crate::vehicle::schedule::{Rated, Schedule, q};
 use eom_runtime::{Energy, EvalError, System};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -106,22 +106,28 @@ pub struct Diagnostics {
 }
 
 /// The bending modes' shapes at the pendulums' hinges, from one node of the
-/// schedule: for each tank and slosh mode (`hinges`: the schedule's index
-/// of each one's mass, length, hinge), each bending mode, `φ(X)` with its
-/// rates `φ′ Ẋ` and `φ″ Ẋ² + φ′ Ẍ`, at the hinge's station `X = x0 + X_cm`
+/// schedule at time `t`: for each tank and slosh mode (`hinges`: the
+/// schedule's index of each one's mass, length, hinge), each bending mode,
+/// `φ(X, t)` with its total rates (for the schedule's interpolation) `φ′ Ẋ + ∂φ/∂t` and
+/// `φ″ Ẋ² + φ′ Ẍ + 2 ∂φ′/∂t Ẋ` (`∂²φ/∂t² = 0` between fills,
+/// [`crate::vehicle::bending`]), at the hinge's station `X = x0 + X_cm`
 /// (from the aft end, m; `x0` is measured from the centre of mass). The
 /// schedule interpolates them as it does `x0`, so a flight evaluates no
 /// shape: they were 24 exponentials and sines a right-hand side, 8 % of an
 /// elastic flight's instructions (docs/notes/speed-history.md "Elastic flights").
-fn hinge_shapes(modes: &[Mode], hinges: &[usize], node: &[Rated]) -> Vec<Rated> {
+fn hinge_shapes(modes: &[BendingMode], hinges: &[usize], t: f64, node: &[Rated]) -> Vec<Rated> {
     let cm = node[q::CM];
     let mut out = Vec::with_capacity(hinges.len() * modes.len());
     for &i in hinges {
         let h = node[i + 2];
         let (x, v, a) = (h.value + cm.value, h.rate + cm.rate, h.rate2 + cm.rate2);
         for m in modes {
-            let (d1, d2) = (m.slope(x), m.curvature(x));
-            out.push(Rated { value: m.shape(x), rate: d1 * v, rate2: d2 * v * v + d1 * a });
+            let l = m.at(t, x);
+            out.push(Rated {
+                value: l.shape,
+                rate: l.slope * v + l.shape_rate,
+                rate2: l.curvature * v * v + l.slope * a + 2.0 * l.slope_rate * v,
+            });
         }
     }
     out
@@ -171,11 +177,14 @@ pub struct Flight {
     /// shapes at the pendulums' hinges ([`hinge_shapes`]).
     hinge_shapes: Option<usize>,
     /// Mode shapes and slopes at the thrust point and the shapes at the
-    /// centre of pressure (fixed points of the structure): [`Frozen`]'s.
-    fixed_point_shapes: [[f64; MAX_BENDING]; 3],
-    /// The bending modes' shapes along the vehicle (for the centre of
-    /// pressure's, when it moves with Mach).
-    modes: Vec<Mode>,
+    /// centre of pressure (fixed points of the structure): [`Frozen`]'s,
+    /// when no mode changes along the flight (else evaluated at each time).
+    fixed_point_shapes: Option<[[f64; MAX_BENDING]; 3]>,
+    /// The schedule's column of the time, when a mode changes along the
+    /// flight (fills): the modes' masses and frequencies are taken at it.
+    time_column: Option<usize>,
+    /// The bending modes along the flight.
+    modes: Vec<BendingMode>,
     sc: Scenario,
     locked: Vec<bool>,
     quasi_static: [bool; MAX_BENDING],
@@ -206,20 +215,16 @@ impl Flight {
             })
             .collect();
         let wind = if case.wind { sc.wind.clone() } else { Wind::default() };
-        let modes: Vec<Mode> = (0..nb)
-            .map(|i| match sc.bending.modes.as_ref().and_then(|t| t.get(i)) {
-                Some(t) => Mode::table(t.stations.clone(), t.shape.clone(), t.slope.clone()),
-                None => Mode::free_free(i, sc.vehicle.length),
-            })
-            .collect();
+        let modes = crate::vehicle::bending_modes(sc);
         let hinges: Vec<usize> =
             (0..sh.tanks).flat_map(|j| (0..sh.modes).map(move |k| (j, k))).map(|(j, k)| schedule.slosh(j, k)).collect();
         let hinge_shapes =
-            (case.elasticity && nb > 0).then(|| schedule.append(|node| hinge_shapes(&modes, &hinges, node)));
-        let (x_e, x_cp) = (sc.propulsion.position, sc.aerodynamics.center_of_pressure);
-        let at =
-            |f: &dyn Fn(&Mode) -> f64| -> [f64; MAX_BENDING] { std::array::from_fn(|b| modes.get(b).map_or(0.0, f)) };
-        let fixed_point_shapes = [at(&|m| m.shape(x_e)), at(&|m| m.slope(x_e)), at(&|m| m.shape(x_cp))];
+            (case.elasticity && nb > 0).then(|| schedule.append(|t, node| hinge_shapes(&modes, &hinges, t, node)));
+        let fixed = modes.iter().all(BendingMode::is_fixed);
+        // the time itself (value t, rate 1: the Hermite interpolation gives
+        // t back to rounding), for the modes' masses and frequencies
+        let time_column = (!fixed).then(|| schedule.append(|t, _| vec![Rated { value: t, rate: 1.0, rate2: 0.0 }]));
+        let fixed_point_shapes = fixed.then(|| Self::fixed_point_shapes_of(sc, &modes, 0.0));
         let work = std::cell::RefCell::new(Work {
             row: vec![Rated::default(); schedule.width()],
             v: Values::zeros(sh),
@@ -235,6 +240,7 @@ impl Flight {
             steering,
             hinge_shapes,
             fixed_point_shapes,
+            time_column,
             modes,
             sc: sc.clone(),
             locked,
@@ -531,7 +537,8 @@ impl Flight {
             altitude,
         };
         if self.case.elasticity {
-            [f.shape_thrust, f.slope_thrust, f.shape_cp] = self.fixed_point_shapes;
+            [f.shape_thrust, f.slope_thrust, f.shape_cp] =
+                self.fixed_point_shapes.unwrap_or_else(|| Self::fixed_point_shapes_of(&self.sc, &self.modes, t));
             for b in 0..sh.bending {
                 if self.quasi_static[b] {
                     let (mass, omega) = self.modal_mass_and_frequency(s, b);
@@ -548,7 +555,7 @@ impl Flight {
             let x_cp =
                 crate::aerodynamics::center_of_pressure(&self.sc.aerodynamics, v_air_ned.norm() / air.speed_of_sound);
             for (b, m) in self.modes.iter().enumerate() {
-                f.shape_cp[b] = m.shape(x_cp);
+                f.shape_cp[b] = m.shape(t, x_cp);
             }
         }
         f.command = self.steering.command(t, &v_air_ned, g_ned.norm(), self.azimuth);
@@ -641,8 +648,20 @@ impl Flight {
     /// the schedule `s`: a mode table's mass, or the whole mass (a uniform
     /// beam's modal mass with ∫φ² dX = ℓ).
     fn modal_mass_and_frequency(&self, s: &[Rated], b: usize) -> (f64, f64) {
-        let table = self.sc.bending.modes.as_ref().and_then(|t| t.get(b)).and_then(|t| t.generalized_mass);
-        (table.unwrap_or(s[q::TOTAL].value), 2.0 * std::f64::consts::PI * self.sc.bending.frequencies_hz[b])
+        let t = self.time_column.map_or(0.0, |c| s[c].value);
+        (self.modes[b].mass(t, s[q::TOTAL].value), self.modes[b].frequency(t))
+    }
+
+    /// Mode shapes and slopes at the thrust point and the shapes at the
+    /// centre of pressure (`aerodynamics.center_of_pressure`) at time `t`.
+    fn fixed_point_shapes_of(sc: &Scenario, modes: &[BendingMode], t: f64) -> [[f64; MAX_BENDING]; 3] {
+        let (x_e, x_cp) = (sc.propulsion.position, sc.aerodynamics.center_of_pressure);
+        let e: [_; MAX_BENDING] = std::array::from_fn(|b| modes.get(b).map(|m| m.at(t, x_e)).unwrap_or_default());
+        [
+            e.map(|l| l.shape),
+            e.map(|l| l.slope),
+            std::array::from_fn(|b| modes.get(b).map_or(0.0, |m| m.shape(t, x_cp))),
+        ]
     }
 
     /// The model's parameters and rates from the schedule (inputs zero),

@@ -414,3 +414,126 @@ fn flow_curves_drain_their_integral() {
     let errs = Scenario::from_toml(&text).err().unwrap_or_default();
     assert!(errs.iter().any(|e| e.to_string().contains("vehicle.tanks[1].flow_curve.mass_flow")), "{errs:?}");
 }
+
+/// A mode at two fills: the model's `Mb`, `wb` and the shapes at the
+/// hinges are the fills blended linearly in time, by hand, between them
+/// (`(1 − s) a + s b`, `s = (t − 0)/(100 − 0)`), and the first fill's
+/// alone before it; the second fill here is the beam's shape halved (any
+/// table at the same stations), at 1.5 times the frequency and half the
+/// mass.
+#[test]
+fn fills_blend_the_mode_in_time() {
+    let table = beam_tables(2, 22.0, 0.5, "generalized_mass = 4000.0\n");
+    let m = eom_flight::vehicle::beam::Mode::free_free(0, 22.0);
+    let xs: Vec<f64> = (0..=44).map(|k| k as f64 * 0.5).collect();
+    let list = |f: &dyn Fn(f64) -> f64| xs.iter().map(|&x| format!("{:e}", f(x))).collect::<Vec<_>>().join(", ");
+    let fill = format!(
+        "\n[[bending.modes.fills]]\ntime = 100.0\nfrequency_hz = 4.5\nshape = [{}]\nslope = [{}]\ngeneralized_mass = 2000.0\n",
+        list(&|x| 0.5 * m.shape(x)),
+        list(&|x| 0.5 * m.slope(x))
+    );
+    // the fill belongs to the first mode: insert it before the second table
+    let split = table.match_indices("\n[[bending.modes]]").nth(1).map(|(i, _)| i).unwrap_or(0);
+    let text = format!("{}{fill}{}", &table[..split], &table[split..]);
+    let sc = scenario(&[("[wind]\n", &format!("{text}\n\n[wind]\n"))]);
+    let case = sc.cases.iter().find(|c| c.name == "elastic_wind").cloned().unwrap_or_else(|| panic!("case"));
+    let f = eom_flight::sim::Flight::new(&sc, &case, steering(&sc).unwrap_or_else(|e| panic!("{e}")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let sh = f.shape();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    for t in [0.0, 30.25, 50.0, 77.7] {
+        let s = t / 100.0;
+        let row = f.schedule().at(t);
+        let v = f.parameters(&row, 20.0);
+        let mb = v.p[sh.modal[0]];
+        assert!((mb - (4000.0 * (1.0 - s) + 2000.0 * s)).abs() < 1e-9, "Mb {mb} at {t} s");
+        let wb = v.p[sh.modal[1]];
+        assert!((wb - two_pi * (3.0 * (1.0 - s) + 4.5 * s)).abs() < 1e-9, "wb {wb} at {t} s");
+        assert_eq!(v.p[sh.modal[1] + 1], two_pi * 8.4, "the second mode has no fill");
+        // the shape at the first pendulum's hinge: (1 − s/2) φ(X)
+        let p = v.p[sh.shapes[0]];
+        let x = v.p[sh.pendulum[2].value] + row[eom_flight::vehicle::schedule::q::CM].value;
+        let want = (1.0 - 0.5 * s) * m.shape(x);
+        assert!((p - want).abs() < 1e-6 * want.abs().max(0.1), "Φ {p} vs {want} at {t} s");
+    }
+    // a fill not after the table's time, or of other stations, or without
+    // the first table's mass, is refused with its key
+    for (from, to, key) in [
+        ("time = 100.0", "time = 0.0", "bending.modes[0].fills[0].time"),
+        ("frequency_hz = 4.5\nshape = [", "frequency_hz = 4.5\nshape = [1.0, ", "bending.modes[0].fills[0].shape"),
+        ("generalized_mass = 2000.0", "", "bending.modes[0].fills[0].generalized_mass"),
+    ] {
+        let bad = PAPER_SCENARIO.replacen("[wind]\n", &format!("{}\n\n[wind]\n", text.replacen(from, to, 1)), 1);
+        let errs = Scenario::from_toml(&bad).err().unwrap_or_default();
+        assert!(errs.iter().any(|e| e.to_string().contains(key)), "{key}: {errs:?}");
+    }
+}
+
+/// A fill equal to the mode's first table flies the flight of that table
+/// alone, bit for bit (the blended path, through the schedule's time,
+/// against the fixed one: `a + s (b − a)` is `a` where `b = a`).
+#[test]
+fn a_fill_equal_to_the_table_flies_the_same_flight() {
+    let table = beam_tables(2, 22.0, 0.5, "");
+    let base = scenario(&[("[wind]\n", &format!("{table}\n\n[wind]\n"))]);
+    let m = eom_flight::vehicle::beam::Mode::free_free(1, 22.0);
+    let xs: Vec<f64> = (0..=44).map(|k| k as f64 * 0.5).collect();
+    let list = |f: &dyn Fn(f64) -> f64| xs.iter().map(|&x| format!("{:e}", f(x))).collect::<Vec<_>>().join(", ");
+    let fill = format!(
+        "\n[[bending.modes.fills]]\ntime = 60.0\nfrequency_hz = 8.4\nshape = [{}]\nslope = [{}]\n",
+        list(&|x| m.shape(x)),
+        list(&|x| m.slope(x))
+    );
+    let filled = scenario(&[("[wind]\n", &format!("{table}{fill}\n\n[wind]\n"))]);
+    assert_eq!(filled.bending.modes.as_ref().map(|t| t[1].fills.len()), Some(1));
+    let (a, b) = (fly(&base, "elastic_wind_quasi_static"), fly(&filled, "elastic_wind_quasi_static"));
+    for name in ["altitude_m", "alpha_deg", "sloshing_moment_pitch_nm", "eta_z_0_m", "eta_z_1_m"] {
+        assert_eq!(a.column(name), b.column(name), "{name}");
+    }
+}
+
+/// The three-tank example's mode tables, from a beam finite-element
+/// model by another program, are free–free modes of the scenario's own
+/// mass distribution at each fill: `∫ φ dm = 0` and `∫ φ X dm = 0`
+/// (orthogonal to the rigid translation and rotation) to 2e-3 of
+/// `∫ |φ| dm`, and `∫ φ² dm` the table's generalized mass to 0.5 %,
+/// integrated here over the structure's cylinders and each tank's liquid
+/// at its fill (the mass model's) with the flight's interpolated shapes.
+#[test]
+fn the_three_tank_mode_tables_are_modes_of_its_mass() {
+    let three = include_str!("../../../scenarios/examples/three-tank.toml");
+    let sc = Scenario::from_toml(three).unwrap_or_else(|e| panic!("{e:?}"));
+    let modes = eom_flight::vehicle::bending_modes(&sc);
+    let v = eom_flight::vehicle::mass_model(&sc).unwrap_or_else(|e| panic!("{e}"));
+    let table = &sc.bending.modes.as_ref().unwrap_or_else(|| panic!("mode tables"))[0];
+    let fills: Vec<(f64, Option<f64>)> = std::iter::once((table.time, table.generalized_mass))
+        .chain(table.fills.iter().map(|f| (f.time, f.generalized_mass)))
+        .collect();
+    assert_eq!(fills.len(), 4);
+    for (t, gm) in fills {
+        let p = v.with_rates(t).unwrap_or_else(|e| panic!("{e}"));
+        // (start, length, mass) of every uniform piece
+        let mut pieces: Vec<(f64, f64, f64)> =
+            sc.vehicle.structure.iter().map(|c| (c.start, c.length, c.mass)).collect();
+        for (j, tank) in sc.vehicle.tanks.iter().enumerate() {
+            pieces.push((tank.bottom, p.fill_height[j].re, p.liquid_mass[j].re));
+        }
+        let (mut m0, mut m1, mut m2, mut abs) = (0.0, 0.0, 0.0, 0.0);
+        for (start, length, mass) in pieces {
+            let n = 400;
+            let h = length / n as f64;
+            for k in 0..n {
+                let x = start + (k as f64 + 0.5) * h;
+                let (phi, dm) = (modes[0].shape(t, x), mass / n as f64);
+                m0 += phi * dm;
+                m1 += phi * x * dm;
+                m2 += phi * phi * dm;
+                abs += phi.abs() * dm;
+            }
+        }
+        assert!(m0.abs() < 2e-3 * abs, "∫φ dm = {m0} at {t} s (∫|φ| dm = {abs})");
+        assert!(m1.abs() < 2e-3 * abs * sc.vehicle.length, "∫φ X dm = {m1} at {t} s");
+        let gm = gm.unwrap_or(f64::NAN);
+        assert!((m2 - gm).abs() < 5e-3 * gm, "∫φ² dm = {m2} at {t} s, table {gm}");
+    }
+}

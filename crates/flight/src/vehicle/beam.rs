@@ -75,7 +75,7 @@ impl Mode {
     }
 
     /// `(φ, φ′, φ″)` at `X`.
-    fn all(&self, x: f64) -> (f64, f64, f64) {
+    pub(crate) fn all(&self, x: f64) -> (f64, f64, f64) {
         match self {
             Mode::FreeFree { beta, sigma, length } => {
                 let (sh, ch, sn, cs) = Self::functions(*beta, *length, x);

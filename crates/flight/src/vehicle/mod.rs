@@ -1,8 +1,10 @@
 //! The vehicle: its mass model from the scenario ([`mass_model`]), the mass
-//! properties tabulated along the flight ([`schedule`]) and the bending mode
-//! shapes ([`beam`]).
+//! properties tabulated along the flight ([`schedule`]), the bending mode
+//! shapes ([`beam`]) and the bending modes along the flight, at fills
+//! ([`bending`], [`bending_modes`]).
 
 pub mod beam;
+pub mod bending;
 pub mod schedule;
 
 use crate::scenario::Scenario;
@@ -50,4 +52,37 @@ pub fn mass_model(sc: &Scenario) -> Result<Vehicle, VehicleError> {
         })
         .collect();
     Vehicle::new(structure, tanks, sc.model.shape().modes)
+}
+
+/// The scenario's bending modes along the flight, one per mode of its
+/// launcher model: a structural model's table (`bending.modes[i]`, with its
+/// fills), else the free–free uniform beam of the vehicle's length, at the
+/// frequency `bending.frequencies_hz[i]` (the table's first fill's).
+pub fn bending_modes(sc: &Scenario) -> Vec<bending::BendingMode> {
+    use beam::Mode;
+    use bending::{BendingMode, Fill};
+    let hz = |f: f64| 2.0 * std::f64::consts::PI * f;
+    (0..sc.model.shape().bending)
+        .map(|i| {
+            let f0 = hz(sc.bending.frequencies_hz[i]);
+            match sc.bending.modes.as_ref().and_then(|t| t.get(i)) {
+                None => BendingMode::fixed(Mode::free_free(i, sc.vehicle.length), f0, None),
+                Some(t) => {
+                    let first = Fill {
+                        time: t.time,
+                        mode: Mode::table(t.stations.clone(), t.shape.clone(), t.slope.clone()),
+                        frequency: f0,
+                        mass: t.generalized_mass,
+                    };
+                    let rest = t.fills.iter().map(|f| Fill {
+                        time: f.time,
+                        mode: Mode::table(t.stations.clone(), f.shape.clone(), f.slope.clone()),
+                        frequency: hz(f.frequency_hz),
+                        mass: f.generalized_mass,
+                    });
+                    BendingMode::new(std::iter::once(first).chain(rest).collect())
+                }
+            }
+        })
+        .collect()
 }

@@ -80,14 +80,15 @@ impl Schedule {
         Ok(Schedule { tanks: vehicle.tanks().len(), modes: vehicle.modes(), nodes, end: duration })
     }
 
-    /// Appends to every node the quantities `f(node)` computes from it
-    /// (each with its first and second rate, interpolated as the
-    /// tabulated ones are); returns the index of the first. `f` returns
-    /// as many at every node.
-    pub fn append(&mut self, f: impl Fn(&[Rated]) -> Vec<Rated>) -> usize {
+    /// Appends to every node the quantities `f(t, node)` computes from it
+    /// and its time `t`, s (each with its first and second rate,
+    /// interpolated as the tabulated ones are); returns the index of the
+    /// first. `f` returns as many at every node.
+    pub fn append(&mut self, f: impl Fn(f64, &[Rated]) -> Vec<Rated>) -> usize {
         let first = self.nodes.first().map_or(0, Vec::len);
-        for node in &mut self.nodes {
-            let extra = f(node);
+        let end = self.end;
+        for (k, node) in self.nodes.iter_mut().enumerate() {
+            let extra = f((k as f64 * STEP).min(end), node);
             node.extend(extra);
         }
         first
