@@ -127,7 +127,8 @@ pub struct LoopOutput<T> {
 /// o_y + Σ η_y Φ(X_E), o_z + Σ η_z Φ(X_E))` (`o` the thrust point's
 /// offset), turned by the slopes Σ η Φ′(X_E) and the main engine's
 /// misalignment;
-/// Coriolis `−2 M C (Ω × v_NED)`. Moment `r_cp × F_a + r_E × F_e`; modal
+/// Coriolis `−2 M C (Ω × v_NED)`. Moment `r_cp × F_a + r_E × F_e` and the
+/// aerodynamic damping ([`aerodynamics::damping_moment`]); modal
 /// forces `F_y,e Φ(X_E) + F_y,a Φ(X_cp)` (and z). Control law and actuator:
 /// [`crate::control`].
 pub fn closed_loop<T: RealField + Copy>(
@@ -144,7 +145,9 @@ pub fn closed_loop<T: RealField + Copy>(
     let air_data = aerodynamics::air_data(&(x.velocity - wind_body), &f.air);
     let a = &sc.aerodynamics;
     let f_aero = aerodynamics::force(a, &air_data);
-    let r_cp = Vector3::new(aerodynamics::center_of_pressure(a, air_data.mach) - c(f.x_cm), T::zero(), T::zero());
+    let x_cp = aerodynamics::center_of_pressure(a, air_data.mach, aerodynamics::total_angle(&air_data));
+    let r_cp = Vector3::new(x_cp - c(f.x_cm), T::zero(), T::zero());
+    let damping = aerodynamics::damping_moment(a, &air_data, f.air.density, sc.vehicle.diameter, &x.omega);
     let pr = &sc.propulsion;
     let gimbal = propulsion::Gimbal::new(x.delta[0], x.delta[1]);
     let [eta_y, eta_z] = bending_in_effect(f, x, &gimbal, &f_aero);
@@ -159,7 +162,7 @@ pub fn closed_loop<T: RealField + Copy>(
     let r_e = Vector3::new(c(pr.position - f.x_cm), c(pr.offset[0]) + e_y, c(pr.offset[1]) + e_z);
     let coriolis = att.inverse_transform_vector(&f.earth.coriolis_ned(&velocity_ned));
     let force = f_aero + f_eng + coriolis * c(f.mass);
-    let moment = r_cp.cross(&f_aero) + r_e.cross(&f_eng);
+    let moment = r_cp.cross(&f_aero) + r_e.cross(&f_eng) + damping;
     let axial_acceleration = (f_eng.x + f_aero.x) / c(f.mass);
     let (mut modal_y, mut modal_z) = ([T::zero(); MAX_BENDING], [T::zero(); MAX_BENDING]);
     for b in 0..f.bending {

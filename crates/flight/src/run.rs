@@ -126,8 +126,9 @@ fn design_gains(
         let iy = flight.model().equations().mass(t, &q, &w, &v, flight.locked())[(pitch, pitch)];
         let x_cm = s[crate::vehicle::schedule::q::CM].value;
         let mu_c = f2 * (x_cm - x_e) / iy;
-        let cn = crate::aerodynamics::normal_slope(a, air.mach);
-        let x_cp = crate::aerodynamics::center_of_pressure(a, air.mach);
+        // the design flight flies at zero angle of attack
+        let cn = crate::aerodynamics::normal_slope(a, air.mach, 0.0);
+        let x_cp = crate::aerodynamics::center_of_pressure(a, air.mach, 0.0);
         let mu_alpha = air.qbar * a.reference_area * cn * (x_cp - x_cm) / iy;
         let g = crate::control::design(mu_c, mu_alpha, d.natural_frequency_rad_s, d.damping_ratio, d.integral_time_s)
             .ok_or_else(|| {

@@ -305,6 +305,29 @@ pub struct Aerodynamics {
     /// (optional).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub center_of_pressure_by_mach: Option<Vec<f64>>,
+    /// Total angles of attack `α_t = √(α² + β²)` of the tables against
+    /// Mach and angle, degrees, from 0 and increasing (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha_deg: Option<Vec<f64>>,
+    /// The normal force's secant slope `C_N/α_t`, 1/rad, one row per entry
+    /// of `mach`, one value a row per entry of `alpha_deg` (optional;
+    /// replaces `normal_slope` and `normal_slope_by_mach`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal_slope_by_mach_alpha: Option<Vec<Vec<f64>>>,
+    /// `X` of the centre of pressure, m, rows as
+    /// `normal_slope_by_mach_alpha` (optional; replaces the others).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center_of_pressure_by_mach_alpha: Option<Vec<Vec<f64>>>,
+    /// Pitch-damping derivative `C_mq = ∂C_m/∂(q d/2V)`, 1/rad, about the
+    /// centre of mass with the reference length `d = vehicle.diameter`,
+    /// not positive (optional, default 0: no aerodynamic damping); the
+    /// same in yaw (`C_nr`, axisymmetric body).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_damping: Option<f64>,
+    /// `C_mq` at the Mach numbers of `mach`, 1/rad (optional; replaces
+    /// `pitch_damping`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_damping_by_mach: Option<Vec<f64>>,
 }
 
 /// Bending modes: free–free uniform-beam shapes along the vehicle, the same
@@ -1004,6 +1027,46 @@ impl Scenario {
             c.same_length("aerodynamics.center_of_pressure_by_mach", t, "aerodynamics.mach", a.mach.len());
             for (i, x) in t.iter().enumerate() {
                 c.within(&format!("aerodynamics.center_of_pressure_by_mach[{i}]"), *x, 0.0, v.length);
+            }
+        }
+        if let Some(al) = &a.alpha_deg {
+            c.increasing("aerodynamics.alpha_deg", al);
+            if let Some(&first) = al.first()
+                && first != 0.0
+            {
+                c.fail("aerodynamics.alpha_deg[0]", "0 (the tables start at zero angle)", first);
+            }
+            if let Some(&last) = al.last() {
+                c.within(&format!("aerodynamics.alpha_deg[{}]", al.len() - 1), last, 0.0, 90.0);
+            }
+        }
+        for (key, table, lo, hi) in [
+            ("aerodynamics.normal_slope_by_mach_alpha", &a.normal_slope_by_mach_alpha, 0.0, f64::INFINITY),
+            ("aerodynamics.center_of_pressure_by_mach_alpha", &a.center_of_pressure_by_mach_alpha, 0.0, v.length),
+        ] {
+            let Some(rows) = table else { continue };
+            let Some(al) = &a.alpha_deg else {
+                c.fail(key, "aerodynamics.alpha_deg beside it (the angles of its columns)", "none");
+                continue;
+            };
+            if rows.len() != a.mach.len() {
+                c.fail(key, format!("{} rows, one per entry of `aerodynamics.mach`", a.mach.len()), rows.len());
+            }
+            for (i, row) in rows.iter().enumerate() {
+                let k = format!("{key}[{i}]");
+                c.same_length(&k, row, "aerodynamics.alpha_deg", al.len());
+                for (j, x) in row.iter().enumerate() {
+                    c.within(&format!("{k}[{j}]"), *x, lo, hi);
+                }
+            }
+        }
+        if let Some(d) = a.pitch_damping {
+            c.within("aerodynamics.pitch_damping", d, f64::NEG_INFINITY, 0.0);
+        }
+        if let Some(t) = &a.pitch_damping_by_mach {
+            c.same_length("aerodynamics.pitch_damping_by_mach", t, "aerodynamics.mach", a.mach.len());
+            for (i, x) in t.iter().enumerate() {
+                c.within(&format!("aerodynamics.pitch_damping_by_mach[{i}]"), *x, f64::NEG_INFINITY, 0.0);
             }
         }
         let b = &self.bending;

@@ -548,12 +548,16 @@ impl Flight {
         }
         let att = UnitQuaternion::from_quaternion(Quaternion::new(x[e0], x[e0 + 1], x[e0 + 2], x[e0 + 3]));
         let v_air_ned = att.transform_vector(&Vector3::new(x[u], x[u + 1], x[u + 2])) - wind_ned;
-        if self.case.elasticity && self.sc.aerodynamics.center_of_pressure_by_mach.is_some() {
-            // the centre of pressure moves with Mach: the modes' shapes there
-            // at this point's Mach (held, as the other shapes, in the
-            // frozen-time linearization)
-            let x_cp =
-                crate::aerodynamics::center_of_pressure(&self.sc.aerodynamics, v_air_ned.norm() / air.speed_of_sound);
+        let a = &self.sc.aerodynamics;
+        if self.case.elasticity
+            && (a.center_of_pressure_by_mach.is_some() || a.center_of_pressure_by_mach_alpha.is_some())
+        {
+            // the centre of pressure moves with Mach (and angle of attack):
+            // the modes' shapes there at this point's (held, as the other
+            // shapes, in the frozen-time linearization)
+            let v_air = att.inverse_transform_vector(&v_air_ned);
+            let d = crate::aerodynamics::air_data(&v_air, &air);
+            let x_cp = crate::aerodynamics::center_of_pressure(a, d.mach, crate::aerodynamics::total_angle(&d));
             for (b, m) in self.modes.iter().enumerate() {
                 f.shape_cp[b] = m.shape(t, x_cp);
             }

@@ -1,5 +1,6 @@
-//! Piecewise-linear tables: the aerodynamic coefficients against Mach, the
-//! wind against altitude, the pitch-rate programme against time.
+//! Piecewise-linear tables: the aerodynamic coefficients against Mach (and
+//! angle of attack), the wind against altitude, the pitch-rate programme
+//! against time.
 
 use nalgebra::RealField;
 
@@ -33,9 +34,30 @@ pub fn interp<T: RealField + Copy>(xs: &[f64], ys: &[f64], x: T) -> T {
     if i + 1 < ys.len() { y(i) + s * (y(i + 1) - y(i)) } else { y(i) }
 }
 
+/// `table[i][j]` (rows at the increasing `xs`, columns at the increasing
+/// `ys`) interpolated bilinearly at `(x, y)`, constant beyond the ends in
+/// each direction: `(1 − s)(1 − r) z_ij + s (1 − r) z_i+1,j + (1 − s) r
+/// z_i,j+1 + s r z_i+1,j+1` with `(i, s)`, `(j, r)` from [`locate`].
+pub fn interp2<T: RealField + Copy>(xs: &[f64], ys: &[f64], table: &[Vec<f64>], x: T, y: T) -> T {
+    let (i, s) = locate(xs.len(), |k| xs[k], x);
+    let row = |k: usize| -> T { interp(ys, &table[k], y) };
+    if i + 1 < xs.len() { row(i) + s * (row(i + 1) - row(i)) } else { row(i) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bilinear_by_hand() {
+        let (xs, ys) = ([0.0, 1.0], [0.0, 2.0, 4.0]);
+        let z = vec![vec![1.0, 3.0, 5.0], vec![2.0, 6.0, 4.0]];
+        // at x = 0.25, y = 1: rows 2 and 4, 0.75·2 + 0.25·4
+        assert_eq!(interp2(&xs, &ys, &z, 0.25, 1.0), 2.5);
+        assert_eq!(interp2(&xs, &ys, &z, 1.0, 3.0), 5.0);
+        assert_eq!(interp2(&xs, &ys, &z, -1.0, 9.0), 5.0);
+        assert_eq!(interp2(&xs, &ys, &z, 0.5, 0.0), 1.5);
+    }
 
     #[test]
     fn inside_on_and_beyond_the_keys() {

@@ -71,10 +71,64 @@ fn tables_equal_to_the_constants_fly_the_same_flight() {
             ),
         ),
     ]);
+    // and tables against Mach and angle of attack of the same constants
+    let row = |v: &str| format!("[{v}, {v}, {v}]");
+    let rows = |v: &str| format!("[{}]", vec![row(v); 17].join(", "));
+    let by_angle = scenario(&[(
+        MACH,
+        &format!(
+            "{MACH}alpha_deg = [0.0, 4.0, 10.0]\nnormal_slope_by_mach_alpha = {}\ncenter_of_pressure_by_mach_alpha = {}\n",
+            rows("3.0"),
+            rows("12.1")
+        ),
+    )]);
     for case in ["wind", "elastic_wind"] {
-        let (a, b) = (fly(&base, case), fly(&tables, case));
-        assert_eq!(a.rows, b.rows, "case {case}");
+        let a = fly(&base, case);
+        assert_eq!(a.rows, fly(&tables, case).rows, "case {case}");
+        assert_eq!(a.rows, fly(&by_angle, case).rows, "case {case}, by angle");
     }
+}
+
+/// A normal-force slope that grows with the total angle of attack (body
+/// vortex lift: 3.0 at 0°, 4.0 at 10°, assumed) and a centre of pressure
+/// that moves aft with it: the loop at a wind state (α ≈ 4°) gets the
+/// force and moment of the secant slope at that angle, by hand; and the
+/// pitch-damping derivative adds `¼ ρ V S d² C_mq (0, q, r)` to the moment.
+#[test]
+fn angle_of_attack_tables_and_pitch_damping_act_by_hand() {
+    let base = scenario(&[]);
+    let row = |a: f64, b: f64| format!("[{a}, {b}]");
+    let rows = |a: f64, b: f64| format!("[{}]", vec![row(a, b); 17].join(", "));
+    let sc = scenario(&[(
+        MACH,
+        &format!(
+            "{MACH}alpha_deg = [0.0, 10.0]\nnormal_slope_by_mach_alpha = {}\ncenter_of_pressure_by_mach_alpha = {}\npitch_damping = -30.0\n",
+            rows(3.0, 4.0),
+            rows(12.1, 11.1)
+        ),
+    )]);
+    let (_, x) = eom_flight::run::state_at(&base, "wind", 60.0).unwrap_or_else(|e| panic!("{e}"));
+    let [(l0, f0), (l1, f1)] = loops_at(&base, &sc, "wind", 60.0, &x);
+    let d = l0.air_data;
+    let at = (d.alpha * d.alpha + d.beta * d.beta).sqrt().to_degrees();
+    assert!(at > 1.0, "α_t {at}°");
+    let (cn, x_cp) = (3.0 + at / 10.0, 12.1 - at / 10.0);
+    let qs = d.qbar * sc.aerodynamics.reference_area;
+    let fz = -qs * cn * d.alpha;
+    let fz0 = -qs * 3.0 * d.alpha;
+    assert!((l1.force.z - l0.force.z - (fz - fz0)).abs() < 1e-9 * fz0.abs(), "ΔF_z");
+    let flight = eom_flight::sim::Flight::new(&base, &base.cases[0], steering(&base).unwrap_or_else(|e| panic!("{e}")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let sh = flight.shape();
+    let (q, r) = (x[sh.u_state() + 4], x[sh.u_state() + 5]);
+    let k = 0.25 * f1.air.density * d.speed * qs / d.qbar * 1.3 * 1.3 * -30.0;
+    let dmy = -(x_cp - f0.x_cm) * fz + (12.1 - f0.x_cm) * fz0 + k * q;
+    assert!((l1.moment.y - l0.moment.y - dmy).abs() < 1e-9 * (12.1 * fz0).abs(), "ΔM_y");
+    let fy = -qs * cn * d.beta;
+    let fy0 = -qs * 3.0 * d.beta;
+    let dmz = (x_cp - f0.x_cm) * fy - (12.1 - f0.x_cm) * fy0 + k * r;
+    assert!((l1.moment.z - l0.moment.z - dmz).abs() < 1e-9 * (12.1 * fz0).abs(), "ΔM_z");
+    assert!(k * q != 0.0);
 }
 
 /// A main engine shut down at 100 s: from then on its thrust is zero and
@@ -144,7 +198,7 @@ fn the_mach_tables_act_where_the_mach_number_is() {
     )]);
     let base = scenario(&[]);
     let a = &sc.aerodynamics;
-    assert_eq!(eom_flight::aerodynamics::normal_slope(a, 0.9f64), 3.0 - 1.5 * 0.5);
+    assert_eq!(eom_flight::aerodynamics::normal_slope(a, 0.9f64, 0.0), 3.0 - 1.5 * 0.5);
     // alike below Mach 0.75, apart above
     let (run, run0) = (fly(&sc, "wind"), fly(&base, "wind"));
     let m = run.column("mach");
