@@ -46,14 +46,24 @@ fn the_fmu_binary_links_the_tape_and_the_runtime_only() {
 }
 
 /// The flight knows nothing of its studies or the command; the launcher
-/// models it flies are compiled once, below it (`eom-launcher`), or
+/// models it flies are compiled once, below it (`eom-launcher`,
+/// `eom-launcher-layouts`), or
 /// derived from a model file at run time through the interpreter.
 #[test]
 fn the_flight_depends_on_no_study() {
     let deps = run_time_dependencies("eom-flight");
     assert_eq!(
         workspace_crates(&deps),
-        ["eom-interpreter", "eom-launcher", "eom-models", "eom-runtime", "eom-sparse", "eom-symbolic", "eom-tape"],
+        [
+            "eom-interpreter",
+            "eom-launcher",
+            "eom-launcher-layouts",
+            "eom-models",
+            "eom-runtime",
+            "eom-sparse",
+            "eom-symbolic",
+            "eom-tape"
+        ],
         "{deps:?}"
     );
 }

@@ -43,8 +43,9 @@ impl Default for LauncherModel {
     }
 }
 
-/// The compiled launcher models: the built-in `models/launcher.eom` and the
-/// layouts `eom-launcher` compiles besides it, by `(T, K, B)`.
+/// The compiled launcher models: the built-in `models/launcher.eom`
+/// (`eom-launcher`) and the layouts compiled besides it
+/// (`eom-launcher-layouts`), by `(T, K, B)`.
 fn compiled_models() -> &'static [(usize, usize, usize, LauncherModel)] {
     static MODELS: OnceLock<Vec<(usize, usize, usize, LauncherModel)>> = OnceLock::new();
     MODELS.get_or_init(|| {
@@ -65,7 +66,8 @@ fn compiled_models() -> &'static [(usize, usize, usize, LauncherModel)] {
                 $add(compiled::compiled!($m).map(|c| Arc::new(c) as Arc<dyn Equations>), $origin)
             };
         }
-        eom_launcher::for_each_layout!(register!(add));
+        register!(eom_launcher::Launcher, "built-in", add);
+        eom_launcher_layouts::for_each_layout!(register!(add));
         out
     })
 }
