@@ -6,6 +6,7 @@
 //! every value is checked and a bad one is reported with its key and the
 //! range expected ([`ScenarioError`]).
 
+use crate::environment::atmosphere::G0;
 use crate::environment::wind::Wind;
 use crate::model::LauncherModel;
 use eom_models::vehicle::Outflow;
@@ -211,6 +212,11 @@ pub struct MainEngine {
     /// `propulsion.mass_flow`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_flow_curve: Option<FlowCurve>,
+    /// Vacuum specific impulse, s (optional; instead of
+    /// `mass_flow_curve`): the engine's flow is its vacuum thrust over
+    /// `g₀ I_sp` (`g₀` = 9.80665 m/s²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specific_impulse_s: Option<f64>,
     /// Misalignment of the thrust line, degrees: pitch (turning it toward
     /// +z, as a positive pitch gimbal angle) and yaw (toward −y, as a
     /// positive yaw gimbal angle). Optional, default none.
@@ -251,6 +257,11 @@ pub struct ControlEngine {
     /// `propulsion.mass_flow`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_flow_curve: Option<FlowCurve>,
+    /// Vacuum specific impulse, s (optional; instead of
+    /// `mass_flow_curve`): the engine's flow is its vacuum thrust over
+    /// `g₀ I_sp` (`g₀` = 9.80665 m/s²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specific_impulse_s: Option<f64>,
     /// Gimbal angle limit, degrees.
     pub max_angle_deg: f64,
     /// Gimbal rate limit, degrees/s.
@@ -809,18 +820,39 @@ impl Scenario {
     }
 
     /// The engines' propellant flow, kg/s against time: `propulsion.mass_flow`,
-    /// or the sum of the engines' `mass_flow_curve`s (those given); `None`
-    /// without either.
+    /// or the sum of the engines' flows, each its `mass_flow_curve` or its
+    /// vacuum thrust over `g₀ I_sp` (those given); `None` without either.
     pub fn engines_flow(&self) -> Option<Outflow> {
         let p = &self.propulsion;
         if let Some(m) = p.mass_flow {
             return Some(Outflow::constant(m));
         }
-        [&p.main.mass_flow_curve, &p.control.mass_flow_curve]
-            .into_iter()
-            .flatten()
-            .map(FlowCurve::outflow)
-            .reduce(|a, b| a.combine(1.0, &b, 1.0))
+        let engine = |curve: &Option<FlowCurve>, isp: Option<f64>, thrust: f64, thrust_curve: &Option<ThrustCurve>| {
+            match (curve, isp) {
+                (Some(c), _) => Some(c.outflow()),
+                (None, Some(isp)) => Some(match thrust_curve {
+                    // the thrust linear between its points, so the flow too
+                    Some(tc) => {
+                        Outflow::table(tc.times.clone(), tc.vacuum_thrust.iter().map(|f| f / (G0 * isp)).collect())
+                            .unwrap_or_else(|_| Outflow::constant(f64::NAN))
+                    }
+                    None => Outflow::constant(thrust / (G0 * isp)),
+                }),
+                (None, None) => None,
+            }
+        };
+        [
+            engine(&p.main.mass_flow_curve, p.main.specific_impulse_s, p.main.vacuum_thrust, &p.main.thrust_curve),
+            engine(
+                &p.control.mass_flow_curve,
+                p.control.specific_impulse_s,
+                p.control.vacuum_thrust,
+                &p.control.thrust_curve,
+            ),
+        ]
+        .into_iter()
+        .flatten()
+        .reduce(|a, b| a.combine(1.0, &b, 1.0))
     }
 
     /// The sizes the scenario must have for its model, as the refusal
@@ -977,14 +1009,27 @@ impl Scenario {
         if let Some(m) = p.mass_flow {
             c.positive("propulsion.mass_flow", m);
         }
-        for (key, curve) in [
-            ("propulsion.main.mass_flow_curve", &p.main.mass_flow_curve),
-            ("propulsion.control.mass_flow_curve", &p.control.mass_flow_curve),
+        for (engine, curve, isp) in [
+            ("propulsion.main", &p.main.mass_flow_curve, p.main.specific_impulse_s),
+            ("propulsion.control", &p.control.mass_flow_curve, p.control.specific_impulse_s),
         ] {
-            let Some(curve) = curve else { continue };
-            c.flow_curve(key, curve);
-            if p.mass_flow.is_some() {
-                c.fail(key, "either propulsion.mass_flow (the engines' flow) or the engines' curves", "both");
+            let key = format!("{engine}.mass_flow_curve");
+            if let Some(curve) = curve {
+                c.flow_curve(&key, curve);
+                if isp.is_some() {
+                    c.fail(
+                        format!("{engine}.specific_impulse_s"),
+                        "either mass_flow_curve or specific_impulse_s",
+                        "both",
+                    );
+                }
+            }
+            if let Some(isp) = isp {
+                c.within(&format!("{engine}.specific_impulse_s"), isp, 1.0, 1000.0);
+            }
+            if p.mass_flow.is_some() && (curve.is_some() || isp.is_some()) {
+                let key = if curve.is_some() { key } else { format!("{engine}.specific_impulse_s") };
+                c.fail(key, "either propulsion.mass_flow (the engines' flow) or the engines' own flows", "both");
             }
         }
         if let Some(r) = p.mixture_ratio {

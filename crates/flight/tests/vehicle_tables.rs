@@ -591,3 +591,40 @@ fn the_three_tank_mode_tables_are_modes_of_its_mass() {
         assert!((m2 - gm).abs() < 5e-3 * gm, "∫φ² dm = {m2} at {t} s, table {gm}");
     }
 }
+
+/// Engines given by their specific impulse: each engine's flow is its
+/// vacuum thrust over `g₀ I_sp`, the tanks share the sum; with the paper's
+/// thrusts (340 and 60 kN) and impulses that give its 159.154 kg/s, the
+/// tanks drain as with `propulsion.mass_flow`. With a thrust curve the
+/// flow follows the curve.
+#[test]
+fn engines_by_specific_impulse_drain_their_thrust_over_g0_isp() {
+    let g0 = 9.80665;
+    let (ox, fuel) = (113.68, 45.474);
+    let r = ox / fuel;
+    let isp = (340.0e3 + 60.0e3) / (g0 * (ox + fuel));
+    let shares = |extra_main: &str| {
+        scenario(&[
+            ("flow = 113.68 ", "propellant = \"oxidizer\"\n#"),
+            ("flow = 45.474 ", "propellant = \"fuel\"\n#"),
+            ("position = 0.5 ", &format!("mixture_ratio = {r}\nposition = 0.5 ")),
+            (MAIN, &format!("vacuum_thrust = 340.0e3\nspecific_impulse_s = {isp}\n{extra_main}")),
+            ("time_constant = 0.05", &format!("time_constant = 0.05\nspecific_impulse_s = {isp}")),
+        ])
+    };
+    let sc = shares("");
+    assert!((sc.tank_flow(0).rate(10.0) - ox).abs() < 1e-9 && (sc.tank_flow(1).rate(10.0) - fuel).abs() < 1e-9);
+    // a main engine throttled to 300 kN from 60 s on: its flow by the same impulse
+    let curve = shares("thrust_curve = { times = [0.0, 60.0, 61.0], vacuum_thrust = [340.0e3, 340.0e3, 300.0e3] }\n");
+    let total = |sc: &Scenario, t: f64| sc.tank_flow(0).rate(t) + sc.tank_flow(1).rate(t);
+    assert!((total(&curve, 30.0) - (ox + fuel)).abs() < 1e-9);
+    assert!((total(&curve, 90.0) - (300.0e3 + 60.0e3) / (g0 * isp)).abs() < 1e-9);
+    // both a flow curve and an impulse for one engine are refused
+    let text = PAPER_SCENARIO.replacen(
+        MAIN,
+        "vacuum_thrust = 340.0e3\nspecific_impulse_s = 250.0\nmass_flow_curve = { times = [0.0], mass_flow = [130.0] }\n",
+        1,
+    );
+    let errs = Scenario::from_toml(&text).err().unwrap_or_default();
+    assert!(errs.iter().any(|e| e.to_string().contains("propulsion.main.specific_impulse_s")), "{errs:?}");
+}
