@@ -31,7 +31,7 @@ pub use eom_runtime::{Compiled, Energy, Method, Model, Options, SimError, System
 pub use eom_runtime::__private;
 
 #[cfg(feature = "interpreter")]
-pub use eom_interpreter::{interp, state};
+pub use eom_interpreter::{engine, interp, state};
 #[cfg(feature = "interpreter")]
 pub use eom_symbolic as symbolic;
 

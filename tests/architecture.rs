@@ -56,6 +56,7 @@ fn the_flight_depends_on_no_study() {
         workspace_crates(&deps),
         [
             "eom-interpreter",
+            "eom-jit",
             "eom-launcher",
             "eom-launcher-layouts",
             "eom-models",
@@ -68,12 +69,23 @@ fn the_flight_depends_on_no_study() {
     );
 }
 
-/// The interpreter is the engine and the runtime's tape evaluator, nothing
-/// of the flight.
+/// The interpreter is the engine, the runtime's tape evaluator and the
+/// JIT, nothing of the flight.
 #[test]
 fn the_interpreter_is_the_engine_and_the_runtime() {
     let deps = run_time_dependencies("eom-interpreter");
-    assert_eq!(workspace_crates(&deps), ["eom-runtime", "eom-sparse", "eom-symbolic", "eom-tape"], "{deps:?}");
+    assert_eq!(
+        workspace_crates(&deps),
+        ["eom-jit", "eom-runtime", "eom-sparse", "eom-symbolic", "eom-tape"],
+        "{deps:?}"
+    );
+}
+
+/// The JIT stands on the tape alone (the runtime takes it as an
+/// `eom_tape::Evaluate`, so compiled models link no Cranelift).
+#[test]
+fn the_jit_stands_on_the_tape() {
+    assert_eq!(workspace_crates(&run_time_dependencies("eom-jit")), ["eom-tape"]);
 }
 
 /// The lower floors have no workspace dependencies; the runtime stands on

@@ -3,6 +3,7 @@
 //! without compiling Rust. `eom eval` and `eom simulate` use it; it goes
 //! through the same derivation as the macro, so both agree.
 
+use crate::engine::Engine;
 use crate::state::{Point, nest};
 use eom_runtime::{Energy, EvalError, TapeLayout, TapeModel, TapeSystem, kinematic_check, solve_spd};
 use eom_symbolic::error::Errors;
@@ -34,15 +35,22 @@ pub struct Evaluation {
 }
 
 impl Interpreter {
-    /// Derives a model file's text.
+    /// Derives a model file's text, its tape evaluated by the JIT
+    /// ([`Engine::Jit`]).
     pub fn from_text(src: &str) -> Result<Interpreter, Errors> {
         Ok(Interpreter::new(eom_symbolic::mechanics::derive_text(src)?))
     }
 
+    /// Wraps derived equations, evaluated by the JIT ([`Interpreter::with_engine`]).
+    pub fn new(eq: Equations) -> Interpreter {
+        Self::with_engine(eq, Engine::Jit).0
+    }
+
     /// Wraps derived equations: their tape with the layout of their model
     /// (time, the state's symbols, unit-norm groups, the time-varying
-    /// parameters with their rates).
-    pub fn new(eq: Equations) -> Interpreter {
+    /// parameters with their rates), evaluated by `engine`. A JIT that
+    /// fails (a defect) leaves the interpreter, and its error beside it.
+    pub fn with_engine(eq: Equations, engine: Engine) -> (Interpreter, Option<String>) {
         let m = &eq.model;
         let p = eq.pool();
         let states: Vec<u32> =
@@ -65,7 +73,21 @@ impl Interpreter {
         };
         // a derivation's own tape always fits its own layout
         let model = TapeModel::new(layout, eq.tape()).unwrap_or_else(|e| unreachable!("a derivation's tape: {e}"));
-        Interpreter { eq, model }
+        Interpreter { eq, model }.into_engine(engine)
+    }
+
+    /// The same equations evaluated by `engine` (see
+    /// [`crate::engine::with_engine`]; a JIT that fails leaves the
+    /// interpreter, and its error beside it).
+    pub fn into_engine(self, engine: Engine) -> (Interpreter, Option<String>) {
+        let Interpreter { eq, model } = self;
+        let (model, error) = crate::engine::with_engine(model, engine);
+        (Interpreter { eq, model }, error)
+    }
+
+    /// The engine evaluating the tape.
+    pub fn engine(&self) -> &'static str {
+        self.model.engine()
     }
 
     /// The tape evaluator of the equations.

@@ -6,16 +6,17 @@
 //! One tape evaluation gives `M(q, p, t)`, `f(q, w, p, u, t)`,
 //! `der(q) = B(q) w`, the energies and the kinematic singularity measure
 //! ([`eom_tape::layout`]); the accelerations are the Cholesky solve of
-//! `M der(w) = f`. The tape reads a vector of symbol values: time, the
+//! `M der(w) = f`, following the mass matrix's structural zeros where that
+//! saves work ([`crate::Elimination`]). The tape reads a vector of symbol values: time, the
 //! state `x = (q, w)`, parameters, their rates and inputs, at the slots the
 //! [`TapeLayout`] names. States in a unit-norm group (quaternions) are
 //! evaluated normalized, as compiled models evaluate them, so that drift of
 //! an integrator's state never reaches the equations.
 
 use crate::model::{Energy, groups_drifted, kinematic_check, normalize_groups, taylor};
-use crate::{EvalError, System, solve_spd};
+use crate::{Elimination, EvalError, System, solve_spd};
 use eom_tape::layout::{Values, fixed_outputs, split_outputs};
-use eom_tape::{Program, Tape};
+use eom_tape::{Evaluate, Op, Program, Tape};
 use nalgebra::{DMatrix, DVector};
 use std::cell::RefCell;
 
@@ -77,12 +78,25 @@ impl TapeLayout {
     }
 }
 
-/// A model's tape laid out for evaluation, with its [`TapeLayout`].
+/// A model's tape laid out for evaluation, with its [`TapeLayout`]: by
+/// the interpreter ([`Program`]), or by another [`Evaluate`] of the same
+/// program (the JIT, `eom-jit`) set with [`TapeModel::with_evaluator`].
 #[derive(Debug)]
 pub struct TapeModel {
     /// Where the tape reads time and state.
     pub layout: TapeLayout,
     program: Program,
+    compiled: Option<Box<dyn Evaluate>>,
+    /// The pattern-following Cholesky of the mass matrix's structural
+    /// non-zeros (its entries the tape does not write as the constant 0),
+    /// where it saves work over the dense one.
+    elimination: Option<Elimination>,
+}
+
+thread_local! {
+    /// The evaluators' scratch slots, one vector a thread (taken for the
+    /// evaluation and put back, so that nested evaluations each get one).
+    static WORK: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
 }
 
 impl TapeModel {
@@ -101,7 +115,44 @@ impl TapeModel {
                 layout.nv()
             ));
         }
-        Ok(TapeModel { layout, program: tape.program() })
+        let nv = layout.nv();
+        let zero = |slot: usize| matches!(tape.ops.get(slot), Some(Op::Const(c)) if *c == 0.0);
+        let pattern: Vec<(usize, usize)> =
+            (0..nv * nv).filter(|&k| !zero(tape.outputs[k])).map(|k| (k / nv, k % nv)).collect();
+        let elimination = Some(Elimination::new(nv, &pattern)).filter(Elimination::saves_work);
+        Ok(TapeModel { layout, program: tape.program(), compiled: None, elimination })
+    }
+
+    /// The program the interpreter evaluates (what another engine
+    /// compiles).
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    /// The model evaluated by `evaluator`, a compiled form of
+    /// [`TapeModel::program`]: refused unless it reads no more symbols and
+    /// writes as many outputs.
+    pub fn with_evaluator(mut self, evaluator: Box<dyn Evaluate>) -> Result<TapeModel, String> {
+        if evaluator.outputs() != self.program.output_slots().len() || evaluator.symbols() > self.layout.symbols {
+            return Err(format!(
+                "an evaluator of {} outputs reading {} symbols for a program of {} outputs and {} symbols",
+                evaluator.outputs(),
+                evaluator.symbols(),
+                self.program.output_slots().len(),
+                self.layout.symbols
+            ));
+        }
+        self.compiled = Some(evaluator);
+        Ok(self)
+    }
+
+    /// The engine that evaluates the tape: `"interpreter"` or `"jit"`.
+    pub fn engine(&self) -> &'static str {
+        self.evaluator().engine()
+    }
+
+    fn evaluator(&self) -> &dyn Evaluate {
+        self.compiled.as_deref().unwrap_or(&self.program)
     }
 
     /// Number of coordinates.
@@ -154,10 +205,13 @@ impl TapeModel {
 
     /// Evaluates the tape at `syms` and hands the split values to `f`.
     pub fn with_values<R>(&self, syms: &[f64], f: impl FnOnce(Values<'_>) -> R) -> R {
-        // a work vector a call (not one kept in the model, which would make
-        // it unusable from several threads at once): its allocation is
-        // ~1 % of a launcher evaluation's time
-        let out = self.program.eval(syms, &mut Vec::new());
+        // scratch of the thread's (not one kept in the model, which would
+        // make it unusable from several threads at once)
+        let e = self.evaluator();
+        let mut out = vec![0.0; e.outputs()];
+        let mut work = WORK.with(std::cell::Cell::take);
+        e.eval_into(syms, &mut work, &mut out);
+        WORK.with(|w| w.set(work));
         f(split_outputs(&out, self.nq(), self.nv()))
     }
 
@@ -184,7 +238,11 @@ impl TapeModel {
             kinematic_check(v.margin)?;
             let (mut m, mut f) = (DMatrix::from_row_slice(nv, nv, v.mass), DVector::from_column_slice(v.forces));
             crate::lock(m.as_mut_slice(), f.as_mut_slice(), locked);
-            let a = solve_spd(m, &f)?;
+            // (the mass is symmetric: its row-major entries read as columns)
+            let a = match &self.elimination {
+                Some(e) => e.solve(&m, &f)?,
+                None => solve_spd(m, &f)?,
+            };
             dx[..nq].copy_from_slice(v.rates);
             dx[nq..].copy_from_slice(a.as_slice());
             if let Some(i) = dx.iter().position(|d| !d.is_finite()) {

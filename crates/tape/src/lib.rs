@@ -19,5 +19,6 @@ pub mod trig;
 
 pub use func::Func;
 pub use num::Num;
-pub use program::Program;
+pub use power::Power;
+pub use program::{Evaluate, Instr, Program};
 pub use tape::{Op, SymId, Tape};

@@ -5,9 +5,9 @@
 use crate::num::Num;
 
 /// How a factor's exponent is applied, decided once from the exponent
-/// (also [`pow_num`]'s arithmetic).
+/// (also [`pow_num`]'s arithmetic, and the JIT's).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Power {
+pub enum Power {
     /// `x`.
     One,
     /// `x·x`.
@@ -27,7 +27,8 @@ pub(crate) enum Power {
 }
 
 impl Power {
-    pub(crate) fn of(k: Num) -> Power {
+    /// The class of exponent `k`.
+    pub fn of(k: Num) -> Power {
         if let Some(n) = k.as_int() {
             return match n {
                 1 => Power::One,
@@ -48,7 +49,8 @@ impl Power {
         Power::Real(k.to_f64())
     }
 
-    pub(crate) fn apply(self, x: f64) -> f64 {
+    /// `x^k`.
+    pub fn apply(self, x: f64) -> f64 {
         match self {
             Power::One => x,
             Power::Square => x * x,

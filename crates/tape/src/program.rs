@@ -107,10 +107,124 @@ impl Tape {
     }
 }
 
+/// One instruction of a [`Program`], as [`Program::instructions`] gives it
+/// to another evaluator (the JIT): what it computes, and in which order,
+/// is what [`Program::eval`] computes. Operands are earlier slots.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Instr<'a> {
+    /// A constant.
+    Const(f64),
+    /// Symbol value `syms[i]`.
+    Sym(u32),
+    /// `c + Σ k x` folded left to right: `((c + k₀ x₀) + k₁ x₁) + …`.
+    Add {
+        /// The constant.
+        c: f64,
+        /// The terms `(k, slot)`.
+        terms: &'a [(f64, u32)],
+    },
+    /// `c Π x^p` folded left to right: `((c · x₀^p₀) · x₁^p₁) · …`.
+    Mul {
+        /// The coefficient.
+        c: f64,
+        /// The factors `(slot, power)`.
+        factors: &'a [(u32, Power)],
+    },
+    /// `x + y`.
+    Add2(u32, u32),
+    /// `x − y`.
+    Sub2(u32, u32),
+    /// `x y`.
+    Mul2(u32, u32),
+    /// `x.powf(y)`.
+    Pow(u32, u32),
+    /// `f(x)` ([`Func::apply`]).
+    Fn(Func, u32),
+    /// `y.atan2(x)` of slots `(y, x)`.
+    Atan2(u32, u32),
+}
+
+/// An evaluator of a tape: the [`Program`] (interpreted) or its compiled
+/// form (the JIT, `eom-jit`), interchangeable behind [`crate::Program`]'s
+/// users (the runtime's `TapeModel`).
+pub trait Evaluate: Send + Sync + std::fmt::Debug {
+    /// Evaluates with symbol values `syms` (indexed by symbol id, at least
+    /// [`Evaluate::symbols`] of them), writing the outputs in order into
+    /// `out` ([`Evaluate::outputs`] of them); `work` is scratch (resized as
+    /// needed).
+    fn eval_into(&self, syms: &[f64], work: &mut Vec<f64>, out: &mut [f64]);
+    /// Number of outputs.
+    fn outputs(&self) -> usize;
+    /// Number of symbol values read (one past the largest symbol id).
+    fn symbols(&self) -> usize;
+    /// The engine's name: `"interpreter"` or `"jit"`.
+    fn engine(&self) -> &'static str;
+}
+
 impl Program {
+    /// The instructions in evaluation order (instruction `i` writes slot
+    /// `i`).
+    pub fn instructions(&self) -> impl Iterator<Item = Instr<'_>> {
+        let (mut t, mut f) = (0usize, 0usize);
+        self.code.iter().map(move |code| match *code {
+            Code::Const(c) => Instr::Const(c),
+            Code::Sym(s) => Instr::Sym(s),
+            Code::Add { c, end } => {
+                let terms = &self.terms[t..end as usize];
+                t = end as usize;
+                Instr::Add { c, terms }
+            }
+            Code::Mul { c, end } => {
+                let factors = &self.factors[f..end as usize];
+                f = end as usize;
+                Instr::Mul { c, factors }
+            }
+            Code::Add2(a, b) => Instr::Add2(a, b),
+            Code::Sub2(a, b) => Instr::Sub2(a, b),
+            Code::Mul2(a, b) => Instr::Mul2(a, b),
+            Code::Pow(a, b) => Instr::Pow(a, b),
+            Code::Fn(func, a) => Instr::Fn(func, a),
+            Code::Atan2(a, b) => Instr::Atan2(a, b),
+        })
+    }
+
+    /// Number of instructions (slots).
+    pub fn len(&self) -> usize {
+        self.code.len()
+    }
+
+    /// Whether it has no instruction.
+    pub fn is_empty(&self) -> bool {
+        self.code.is_empty()
+    }
+
+    /// The slot of each output, in order.
+    pub fn output_slots(&self) -> &[u32] {
+        &self.outputs
+    }
+
+    /// One past the largest symbol id read.
+    pub fn symbol_count(&self) -> usize {
+        self.code
+            .iter()
+            .filter_map(|c| if let Code::Sym(s) = c { Some(*s as usize + 1) } else { None })
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Evaluates with symbol values `syms` (indexed by symbol id), using
     /// `work` as scratch; returns the outputs in order.
     pub fn eval(&self, syms: &[f64], work: &mut Vec<f64>) -> Vec<f64> {
+        let mut out = vec![0.0; self.outputs.len()];
+        self.run(syms, work);
+        for (o, &i) in out.iter_mut().zip(&self.outputs) {
+            *o = work[i as usize];
+        }
+        out
+    }
+
+    /// Every slot's value into `work` (cleared first).
+    fn run(&self, syms: &[f64], work: &mut Vec<f64>) {
         work.clear();
         work.reserve(self.code.len());
         let (mut t, mut f) = (0, 0);
@@ -139,7 +253,24 @@ impl Program {
             };
             work.push(v);
         }
-        self.outputs.iter().map(|&i| work[i as usize]).collect()
+    }
+}
+
+impl Evaluate for Program {
+    fn eval_into(&self, syms: &[f64], work: &mut Vec<f64>, out: &mut [f64]) {
+        self.run(syms, work);
+        for (o, &i) in out.iter_mut().zip(&self.outputs) {
+            *o = work[i as usize];
+        }
+    }
+    fn outputs(&self) -> usize {
+        self.outputs.len()
+    }
+    fn symbols(&self) -> usize {
+        self.symbol_count()
+    }
+    fn engine(&self) -> &'static str {
+        "interpreter"
     }
 }
 

@@ -11,6 +11,7 @@ pub mod stability;
 pub mod state;
 pub mod tank;
 
+use eom::engine::Engine;
 use eom::interp::Interpreter;
 use std::path::{Path, PathBuf};
 
@@ -24,11 +25,36 @@ pub fn emit(text: impl std::fmt::Display) {
     let _ = write!(std::io::stdout(), "{text}");
 }
 
-/// Reads and derives a model file (exit 2 naming `file:line:column`).
+/// Reads and derives a model file (exit 2 naming `file:line:column`),
+/// its tape evaluated by the JIT.
 pub fn load(model: &Path) -> Result<Interpreter, Fail> {
+    load_with(model, Engine::Jit).map(|(it, _)| it)
+}
+
+/// [`load`] with the tape evaluated by `engine`; also the time the engine
+/// took to prepare the tape (the JIT's compilation), ms. A JIT that fails
+/// (a defect) is reported on stderr and the interpreter evaluates.
+pub fn load_with(model: &Path, engine: Engine) -> Result<(Interpreter, f64), Fail> {
     let src = std::fs::read_to_string(model)
         .map_err(|e| Fail(2, format!("cannot read model file `{}`: {e}", model.display())))?;
-    Interpreter::from_text(&src).map_err(|e| Fail(2, e.with_file(&model.display().to_string())))
+    let eq =
+        eom::symbolic::mechanics::derive_text(&src).map_err(|e| Fail(2, e.with_file(&model.display().to_string())))?;
+    let (it, _) = Interpreter::with_engine(eq, Engine::Interpreter);
+    let start = std::time::Instant::now();
+    let (it, error) = it.into_engine(engine);
+    if let Some(e) = error {
+        eprintln!("warning: {e}; the interpreter evaluates the model");
+    }
+    Ok((it, start.elapsed().as_secs_f64() * 1e3))
+}
+
+/// `--engine` of the commands that evaluate a model file's tape.
+#[derive(clap::Args, Clone, Copy, Debug, Default)]
+pub struct EngineArg {
+    /// What evaluates the tape: `jit` (native code compiled when the model
+    /// is loaded) or `interpreter`; both give the same results bit for bit
+    #[arg(long, value_name = "ENGINE", default_value = "jit")]
+    pub engine: Engine,
 }
 
 /// Refuses an `--out` that exists and is not a regular file (a device, a

@@ -1,6 +1,6 @@
 //! `eom simulate`: integrates an interpreted model file from a state.
 
-use super::{Fail, emit, load, read};
+use super::{Fail, emit, load_with, read};
 use eom::runtime::{CsvRecorder, Method, Options, integrate};
 use eom::state::parse_state;
 use std::path::PathBuf;
@@ -29,6 +29,8 @@ pub struct Args {
     /// Tolerance of the adaptive methods (relative and absolute).
     #[arg(long, default_value_t = 1e-9)]
     pub tol: f64,
+    #[command(flatten)]
+    pub engine: super::EngineArg,
 }
 
 /// Integration method of `eom simulate`.
@@ -51,9 +53,9 @@ pub const MAX_ROWS: usize = 10_000_000;
 
 /// Runs `eom simulate`.
 pub fn run(a: Args) -> Result<(), Fail> {
-    let Args { model, state, until, out, method, dt, tol } = a;
+    let Args { model, state, until, out, method, dt, tol, engine } = a;
     let (model, state) = (model.as_path(), state.as_path());
-    let it = load(model)?;
+    let (it, _) = load_with(model, engine.engine)?;
     let point = parse_state(&it.eq, &read(state)?).map_err(|e| Fail(2, e.to_string()))?;
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(Fail(2, format!("--dt must be a positive number of seconds, got {dt}")));
