@@ -35,11 +35,12 @@ fn workspace_crates(deps: &[String]) -> Vec<&str> {
 }
 
 /// Nothing that runs at run time depends on the symbolic engine or on the
-/// macro machinery: the FMU binary links the tape and the runtime only.
+/// macro machinery: the FMU binary links the tape, the JIT and the runtime
+/// only.
 #[test]
 fn the_fmu_binary_links_the_tape_and_the_runtime_only() {
     let deps = run_time_dependencies("eom-fmu");
-    assert_eq!(workspace_crates(&deps), ["eom-runtime", "eom-sparse", "eom-tape"], "{deps:?}");
+    assert_eq!(workspace_crates(&deps), ["eom-jit", "eom-runtime", "eom-sparse", "eom-tape"], "{deps:?}");
     for banned in ["eom-symbolic", "proc-macro2", "quote", "syn"] {
         assert!(!deps.iter().any(|d| d == banned), "eom-fmu links {banned}: {deps:?}");
     }

@@ -1,14 +1,37 @@
 //! The FMU's model: a derived model's tape and description, read from an
-//! FMU's `resources/`, evaluated by the runtime's tape evaluator
-//! ([`eom_runtime::TapeModel`]: `M der(w) = f` solved by Cholesky, as in
-//! `eom simulate`, unit-norm groups evaluated normalized), with the
-//! variables' value references and start values.
+//! FMU's `resources/` (the tape checked as it is read, `Tape::from_text`),
+//! evaluated by the runtime's tape evaluator ([`eom_runtime::TapeModel`]:
+//! `M der(w) = f` solved by Cholesky, as in `eom simulate`, unit-norm
+//! groups evaluated normalized), with the variables' value references and
+//! start values. The tape is compiled to native code when the FMU is
+//! instantiated (`eom-jit`), and the code freed with the instance; with the
+//! environment variable `EOM_ENGINE=interpreter`, or on a machine without
+//! the JIT, it is interpreted (the same results bit for bit).
 
 use crate::description::{DESCRIPTION_FILE, Description, Role, TAPE_FILE};
 use eom_runtime::{TapeLayout, TapeModel};
 use eom_tape::Tape;
 use std::collections::HashMap;
 use std::path::Path;
+
+/// The environment variable that chooses the engine: `interpreter`, or
+/// anything else (or nothing) for the JIT.
+pub const ENGINE_VARIABLE: &str = "EOM_ENGINE";
+
+/// `tape` compiled by the JIT, unless [`ENGINE_VARIABLE`] asks for the
+/// interpreter or the JIT cannot compile it here (then interpreted).
+fn compiled(tape: TapeModel) -> TapeModel {
+    if std::env::var(ENGINE_VARIABLE).is_ok_and(|v| v == "interpreter") {
+        return tape;
+    }
+    match eom_jit::JitProgram::compile(tape.program()) {
+        Ok(jit) => match tape.with_evaluator(Box::new(jit)) {
+            Ok(t) => t,
+            Err(e) => unreachable!("a program's own compilation: {e}"),
+        },
+        Err(_) => tape,
+    }
+}
 
 /// A loaded model: the tape evaluator of its description's layout.
 #[derive(Debug)]
@@ -67,7 +90,7 @@ impl FmuModel {
             taylor: desc.taylor.clone(),
         };
         let tape = TapeModel::new(layout, tape).map_err(|e| format!("{TAPE_FILE}: {e}"))?;
-        Ok(FmuModel { desc, tape, by_vr })
+        Ok(FmuModel { desc, tape: compiled(tape), by_vr })
     }
 
     /// The variable of a value reference.

@@ -92,6 +92,10 @@ impl Tape {
 /// [`Tape::to_text`]).
 pub const TEXT_HEADER: &str = "eom-tape 1";
 
+/// Most operations a tape read from text may have (the 4 × 6 × 2
+/// launcher's Jacobians, the largest tape eom writes, have about 10⁵).
+pub const MAX_OPS: usize = 10_000_000;
+
 impl Tape {
     /// The tape as text, one operation a line after the header
     /// [`TEXT_HEADER`], then `out` with the output slots. Each line is a
@@ -136,8 +140,12 @@ impl Tape {
     }
 
     /// Reads [`Tape::to_text`] back, checking that every operand is an
-    /// earlier slot and every symbol below `n_symbols`; an error names the
-    /// line (1-based) and what is wrong.
+    /// earlier slot, every symbol below `n_symbols`, every constant finite,
+    /// every exponent within 32-bit integers (or a finite float) and the
+    /// size at most [`MAX_OPS`]: a tape read from a file (an FMU's
+    /// resources, which anyone can edit) is valid before it is laid out,
+    /// interpreted or compiled. An error names the line (1-based) and what
+    /// is wrong.
     pub fn from_text(text: &str, n_symbols: usize) -> Result<Tape, String> {
         let mut lines = text.lines().enumerate();
         match lines.next() {
@@ -159,8 +167,18 @@ impl Tape {
                 }
             };
             let float = |t: &str| -> Result<f64, String> {
-                t.parse::<f64>().map_err(|_| at(format!("expected a number, found `{t}`")))
+                match t.parse::<f64>() {
+                    Ok(x) if x.is_finite() => Ok(x),
+                    Ok(x) => Err(at(format!("a constant must be finite, found `{x}`"))),
+                    Err(_) => Err(at(format!("expected a number, found `{t}`"))),
+                }
             };
+            // exponents as generated code applies them: integers and the
+            // parts of a rational within i32
+            let int = |t: &str| -> Option<i128> { t.parse::<i32>().ok().map(i128::from) };
+            if here >= MAX_OPS {
+                return Err(at(format!("more than {MAX_OPS} operations")));
+            }
             let arity = |k: usize| -> Result<(), String> {
                 if fields.len() == k {
                     Ok(())
@@ -197,13 +215,18 @@ impl Tape {
                         .chunks(2)
                         .map(|p| {
                             let k = match p[1].split_once('/') {
-                                Some((a, b)) => match (a.parse::<i128>(), b.parse::<i128>()) {
-                                    (Ok(a), Ok(b)) if b > 0 => Num::rat(a, b),
-                                    _ => return Err(at(format!("bad exponent `{}`", p[1]))),
+                                Some((a, b)) => match (int(a), int(b)) {
+                                    (Some(a), Some(b)) if b > 0 => Num::rat(a, b),
+                                    _ => {
+                                        return Err(at(format!("bad exponent `{}` (a ratio of 32-bit integers)", p[1])));
+                                    }
                                 },
-                                None => match p[1].parse::<i128>() {
-                                    Ok(a) => Num::int(a),
-                                    Err(_) => Num::float(float(p[1])?),
+                                None => match int(p[1]) {
+                                    Some(a) => Num::int(a),
+                                    None if p[1].parse::<i128>().is_ok() => {
+                                        return Err(at(format!("exponent `{}` out of the 32-bit range", p[1])));
+                                    }
+                                    None => Num::float(float(p[1])?),
                                 },
                             };
                             Ok((slot(p[0])?, k))
@@ -229,5 +252,35 @@ impl Tape {
             ops.push(op);
         }
         Err("the tape ends without its `out` line".into())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tape from a file is valid before anything evaluates it: every
+    /// non-finite constant, out-of-range exponent and forward operand is
+    /// refused with its line.
+    #[test]
+    fn a_bad_tape_is_refused_with_its_line() {
+        let cases = [
+            ("eom-tape 1\nc inf\nout 0\n", "line 2: a constant must be finite"),
+            ("eom-tape 1\nc NaN\nout 0\n", "line 2: a constant must be finite"),
+            ("eom-tape 1\ns 0\na 1e999 1.0 0\nout 1\n", "line 3: a constant must be finite"),
+            ("eom-tape 1\ns 0\nm 1.0 0 4294967298\nout 1\n", "line 3: exponent `4294967298` out of the 32-bit range"),
+            ("eom-tape 1\ns 0\nm 1.0 0 1/0\nout 1\n", "line 3: bad exponent `1/0`"),
+            ("eom-tape 1\ns 0\nm 1.0 0 -170141183460469231731687303715884105728/3\nout 1\n", "line 3: bad exponent"),
+            ("eom-tape 1\ns 0\nm 1.0 0 nan\nout 1\n", "line 3: a constant must be finite"),
+            ("eom-tape 1\ns 0\np 0 1\nout 1\n", "line 3: slot 1 is not an earlier operation"),
+            ("eom-tape 1\ns 0\nout 3\n", "line 3: slot 3 is not an earlier operation"),
+        ];
+        for (text, want) in cases {
+            let e = Tape::from_text(text, 1).err().unwrap_or_default();
+            assert!(e.starts_with(want), "{text:?}: {e}");
+        }
+        // the forms that stay valid: rational and float exponents
+        let t = Tape::from_text("eom-tape 1\ns 0\nm 2.5 0 -3/2 0 0.37\nout 1\n", 1).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(t.ops[1], Op::Mul(2.5, vec![(0, Num::rat(-3, 2)), (0, Num::float(0.37))]));
     }
 }
