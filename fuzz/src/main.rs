@@ -8,7 +8,11 @@
 //! * `model`: `eom derive FILE` (lexer, parser, elaboration, derivation,
 //!   printing) on mutated model files;
 //! * `state`: `eom eval MODEL --state FILE` on mutated state files;
-//! * `scenario`: `eom fly FILE --check` on mutated scenarios.
+//! * `scenario`: `eom fly FILE --check` on mutated scenarios;
+//! * `tape`: mutated tapes (the text an FMU carries in its resources),
+//!   read, interpreted and compiled by the JIT in a child of this program
+//!   (`eom-fuzz --read-tape FILE SYMBOLS`), the two engines compared bit
+//!   for bit ([`tape`]).
 //!
 //! Seeds are the repository's models, states and scenario, plus the inputs
 //! under `fuzz/corpus/TARGET/` (among them every input that once broke eom).
@@ -23,6 +27,7 @@
 //! run failed.
 
 mod mutate;
+mod tape;
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -43,15 +48,17 @@ enum Target {
     Model,
     State,
     Scenario,
+    Tape,
 }
 
 impl Target {
-    const ALL: [Target; 3] = [Target::Model, Target::State, Target::Scenario];
+    const ALL: [Target; 4] = [Target::Model, Target::State, Target::Scenario, Target::Tape];
     fn name(self) -> &'static str {
         match self {
             Target::Model => "model",
             Target::State => "state",
             Target::Scenario => "scenario",
+            Target::Tape => "tape",
         }
     }
     fn ext(self) -> &'static str {
@@ -59,15 +66,18 @@ impl Target {
             Target::Model => "eom",
             Target::State => "json",
             Target::Scenario => "toml",
+            Target::Tape => "tape",
         }
     }
 }
 
-/// A seed input: its text and, for a state file, the model it belongs to.
+/// A seed input: its text and, for a state file, the model it belongs to;
+/// for a tape, the number of symbols it reads.
 #[derive(Clone, Debug)]
 struct Seed {
     text: String,
     model: Option<PathBuf>,
+    symbols: usize,
 }
 
 #[derive(Clone, Debug)]
@@ -144,7 +154,7 @@ fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
 /// The seeds of each target, from the repository at `root`.
 fn seeds(root: &Path) -> Vec<(Target, Vec<Seed>)> {
     let plain = |paths: Vec<PathBuf>| -> Vec<Seed> {
-        paths.iter().filter_map(|p| read(p)).map(|text| Seed { text, model: None }).collect()
+        paths.iter().filter_map(|p| read(p)).map(|text| Seed { text, model: None, symbols: 0 }).collect()
     };
     let mut models = Vec::new();
     for dir in ["models/examples", "models/chain", "models/bodies", "models", "fuzz/corpus/model"] {
@@ -157,18 +167,35 @@ fn seeds(root: &Path) -> Vec<(Target, Vec<Seed>)> {
         ("tests/models/launcher_1x1.eom", "tests/models/states/launcher_1x1.json"),
     ] {
         if let Some(text) = read(&root.join(state)) {
-            states.push(Seed { text, model: Some(root.join(model)) });
+            states.push(Seed { text, model: Some(root.join(model)), symbols: 0 });
         }
     }
     let slosh = root.join("models/examples/slosh_cart.eom");
     for p in files(&root.join("fuzz/corpus/state"), "json") {
         if let Some(text) = read(&p) {
-            states.push(Seed { text, model: Some(slosh.clone()) });
+            states.push(Seed { text, model: Some(slosh.clone()), symbols: 0 });
         }
     }
     let mut scenarios = files(&root.join("scenarios"), "toml");
+    scenarios.extend(files(&root.join("scenarios/examples"), "toml"));
     scenarios.extend(files(&root.join("fuzz/corpus/scenario"), "toml"));
-    vec![(Target::Model, plain(models)), (Target::State, states), (Target::Scenario, plain(scenarios))]
+    // tapes: the derived tapes of the examples and the small chains (the
+    // larger models' derivations would slow a debug build's start)
+    let mut tapes = Vec::new();
+    let small = files(&root.join("models/examples"), "eom")
+        .into_iter()
+        .chain(["chain/chain2.eom", "chain/chain4.eom", "chain/cart4.eom"].iter().map(|f| root.join("models").join(f)));
+    for p in small {
+        if let Some(eq) = read(&p).and_then(|src| eom_symbolic::mechanics::derive_text(&src).ok()) {
+            tapes.push(Seed { text: eq.tape().to_text(), model: None, symbols: eq.pool().symbols().len() });
+        }
+    }
+    vec![
+        (Target::Model, plain(models)),
+        (Target::State, states),
+        (Target::Scenario, plain(scenarios)),
+        (Target::Tape, tapes),
+    ]
 }
 
 /// What one run found wrong, if anything.
@@ -192,7 +219,7 @@ fn judge(target: Target, code: Option<i32>, timed_out: bool, stdout: &str, stder
     let non_finite = match target {
         Target::Model => stdout.contains("NaN") || stdout.contains("inf*") || stdout.contains(" inf"),
         Target::State => stdout.contains("null") || stdout.contains("NaN"),
-        Target::Scenario => false,
+        Target::Scenario | Target::Tape => false,
     };
     non_finite.then(|| "printed a non-finite result with exit status 0".into())
 }
@@ -216,11 +243,17 @@ fn run_one(o: &Options, seeds: &[(Target, Vec<Seed>)], i: u64, work: &Path) -> R
     let stdout = std::fs::File::create(&out_path).map_err(|e| e.to_string())?;
     let stderr = std::fs::File::create(&err_path).map_err(|e| e.to_string())?;
     let mut cmd = Command::new("prlimit");
-    cmd.arg(format!("--as={}", o.memory_mb * 1024 * 1024)).arg("--").arg(&o.eom);
+    cmd.arg(format!("--as={}", o.memory_mb * 1024 * 1024)).arg("--");
     match target {
-        Target::Model => cmd.arg("derive").arg(&file),
-        Target::State => cmd.arg("eval").arg(seed.model.as_deref().unwrap_or(Path::new("?"))).arg("--state").arg(&file),
-        Target::Scenario => cmd.arg("fly").arg(&file).arg("--check"),
+        Target::Model => cmd.arg(&o.eom).arg("derive").arg(&file),
+        Target::State => {
+            cmd.arg(&o.eom).arg("eval").arg(seed.model.as_deref().unwrap_or(Path::new("?"))).arg("--state").arg(&file)
+        }
+        Target::Scenario => cmd.arg(&o.eom).arg("fly").arg(&file).arg("--check"),
+        Target::Tape => {
+            let me = std::env::current_exe().map_err(|e| format!("cannot find eom-fuzz itself: {e}"))?;
+            cmd.arg(me).arg("--read-tape").arg(&file).arg(seed.symbols.to_string())
+        }
     };
     let mut child = cmd
         .current_dir(work)
@@ -249,6 +282,11 @@ fn run_one(o: &Options, seeds: &[(Target, Vec<Seed>)], i: u64, work: &Path) -> R
 }
 
 fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.get(1).is_some_and(|a| a == "--read-tape") {
+        let (file, symbols) = (args.get(2).map_or("", String::as_str), args.get(3).map_or("", String::as_str));
+        std::process::exit(tape::check(file, symbols));
+    }
     let o = match parse_args() {
         Ok(o) => o,
         Err(e) => {
@@ -268,7 +306,7 @@ fn main() {
     let next = Arc::new(AtomicU64::new(o.only.unwrap_or(0)));
     let last = o.only.map_or(o.runs, |i| i + 1);
     let failures = Arc::new(AtomicUsize::new(0));
-    let counts = Arc::new(Mutex::new([0u64; 3]));
+    let counts = Arc::new(Mutex::new([0u64; 4]));
     let start = Instant::now();
     let fatal = Arc::new(Mutex::new(None::<String>));
     std::thread::scope(|scope| {
@@ -321,11 +359,12 @@ fn main() {
     let total: u64 = c.iter().sum();
     let n = failures.load(Ordering::SeqCst);
     println!(
-        "eom-fuzz: {total} runs in {:.0} s (model {}, state {}, scenario {}), seed {}, {n} failed",
+        "eom-fuzz: {total} runs in {:.0} s (model {}, state {}, scenario {}, tape {}), seed {}, {n} failed",
         start.elapsed().as_secs_f64(),
         c[0],
         c[1],
         c[2],
+        c[3],
         o.seed
     );
     if n > 0 {

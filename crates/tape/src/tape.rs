@@ -218,7 +218,10 @@ impl Tape {
                                 Some((a, b)) => match (int(a), int(b)) {
                                     (Some(a), Some(b)) if b > 0 => Num::rat(a, b),
                                     _ => {
-                                        return Err(at(format!("bad exponent `{}` (a ratio of 32-bit integers)", p[1])));
+                                        return Err(at(format!(
+                                            "bad exponent `{}` (a ratio of 32-bit integers)",
+                                            p[1]
+                                        )));
                                     }
                                 },
                                 None => match int(p[1]) {
