@@ -24,13 +24,9 @@ fn compiled(tape: TapeModel) -> TapeModel {
     if std::env::var(ENGINE_VARIABLE).is_ok_and(|v| v == "interpreter") {
         return tape;
     }
-    match eom_jit::JitProgram::compile(tape.program()) {
-        Ok(jit) => match tape.with_evaluator(Box::new(jit)) {
-            Ok(t) => t,
-            Err(e) => unreachable!("a program's own compilation: {e}"),
-        },
-        Err(_) => tape,
-    }
+    let jit =
+        |p: &eom_tape::Program| eom_jit::JitProgram::compile(p).map(|j| Box::new(j) as Box<dyn eom_tape::Evaluate>);
+    tape.compiled_with(jit).unwrap_or_else(|(interpreted, _)| interpreted)
 }
 
 /// A loaded model: the tape evaluator of its description's layout.

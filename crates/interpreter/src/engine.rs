@@ -45,13 +45,10 @@ pub fn with_engine(model: TapeModel, engine: Engine) -> (TapeModel, Option<Strin
     if engine == Engine::Interpreter {
         return (model, None);
     }
-    match JitProgram::compile(model.program()) {
-        // the JIT compiles the model's own program: same outputs and symbols
-        Ok(jit) => match model.with_evaluator(Box::new(jit)) {
-            Ok(m) => (m, None),
-            Err(e) => unreachable!("a program's own compilation: {e}"),
-        },
-        Err(JitError::Unsupported(_) | JitError::TooLarge(_)) => (model, None),
-        Err(e) => (model, Some(e.to_string())),
+    let jit = |p: &eom_tape::Program| JitProgram::compile(p).map(|j| Box::new(j) as Box<dyn eom_tape::Evaluate>);
+    match model.compiled_with(jit) {
+        Ok(m) => (m, None),
+        Err((m, JitError::Unsupported(_) | JitError::TooLarge(_))) => (m, None),
+        Err((m, e)) => (m, Some(e.to_string())),
     }
 }

@@ -9,8 +9,8 @@
 //! Symbol values are loaded from `syms[id]`.
 //!
 //! Each instruction becomes the operations [`eom_tape::Program::eval`]
-//! performs, in its order: a sum `((c + k₀ x₀) + k₁ x₁) + …`, a product
-//! `((c · x₀^p₀) · x₁^p₁) · …`, the powers by the classes of
+//! performs, in its order: a sum as [`eom_tape::program::sum`], a product
+//! as [`eom_tape::program::product`], the powers by the classes of
 //! [`eom_tape::Power`] (`x·x`, `1/x`, `√x`, `1/√x` inline; `powi`, `powf`
 //! called), the functions called ([`crate::calls`]).
 
@@ -189,18 +189,49 @@ pub(crate) fn define_chunk(
             let v = match instr {
                 Instr::Const(c) => b.ins().f64const(c),
                 Instr::Sym(s) => b.ins().load(types::F64, flags, syms, (s as i32) * 8),
+                // as eom_tape::program::sum: from the first term where
+                // c = 0, ±1 coefficients added and subtracted
                 Instr::Add { c, terms } => {
-                    let mut acc = b.ins().f64const(c);
-                    for &(kf, s) in terms {
-                        let (kv, x) = (b.ins().f64const(kf), get(&mut b, &mut slots, s));
-                        let t = b.ins().fmul(kv, x);
-                        acc = b.ins().fadd(acc, t);
+                    let (mut acc, rest) = match terms.split_first() {
+                        Some((&(kf, s), rest)) if c == 0.0 => {
+                            let x = get(&mut b, &mut slots, s);
+                            let t = if kf == 1.0 {
+                                x
+                            } else if kf == -1.0 {
+                                b.ins().fneg(x)
+                            } else {
+                                let kv = b.ins().f64const(kf);
+                                b.ins().fmul(kv, x)
+                            };
+                            (t, rest)
+                        }
+                        _ => (b.ins().f64const(c), terms),
+                    };
+                    for &(kf, s) in rest {
+                        let x = get(&mut b, &mut slots, s);
+                        acc = if kf == 1.0 {
+                            b.ins().fadd(acc, x)
+                        } else if kf == -1.0 {
+                            b.ins().fsub(acc, x)
+                        } else {
+                            let kv = b.ins().f64const(kf);
+                            let t = b.ins().fmul(kv, x);
+                            b.ins().fadd(acc, t)
+                        };
                     }
                     acc
                 }
+                // as eom_tape::program::product: from the first factor
+                // where c = 1
                 Instr::Mul { c, factors } => {
-                    let mut acc = b.ins().f64const(c);
-                    for &(s, p) in factors {
+                    let (mut acc, rest) = match factors.split_first() {
+                        Some((&(s, p), rest)) if c == 1.0 => {
+                            let x = get(&mut b, &mut slots, s);
+                            (power(&mut b, x, p), rest)
+                        }
+                        _ => (b.ins().f64const(c), factors),
+                    };
+                    for &(s, p) in rest {
                         let x = get(&mut b, &mut slots, s);
                         let y = power(&mut b, x, p);
                         acc = b.ins().fmul(acc, y);

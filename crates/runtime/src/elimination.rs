@@ -156,6 +156,91 @@ impl Elimination {
     }
 }
 
+impl Elimination {
+    /// [`Elimination::solve`] as a tape, for an engine to compile: it reads
+    /// the symbols `M` (row-major, `n²`, entries outside the pattern not
+    /// read) then `f` (`n`), and writes `x` (`n`, the solution of
+    /// `M x = f`) then the pivots before their square roots (`n`, in
+    /// elimination order: [`Elimination::check_pivots`] tests them). The
+    /// same operations in the same order as [`Elimination::solve`], except
+    /// that a division `a/b` is `a · (1/b)` (the tape has no division), so
+    /// the two agree to rounding.
+    pub fn tape(&self) -> eom_tape::Tape {
+        use eom_tape::{Num, Op, SymId};
+        let (n, order) = (self.pattern.n(), self.pattern.order());
+        let mut ops: Vec<Op> = vec![Op::Const(0.0)];
+        let zero = 0;
+        let push = |ops: &mut Vec<Op>, op: Op| {
+            ops.push(op);
+            ops.len() - 1
+        };
+        let one = Num::int(1);
+        // the factor's entries (column-major, permuted) as slots
+        let mut l = vec![zero; n * n];
+        for &(pi, pj, i, j) in &self.gather {
+            l[pj * n + pi] = push(&mut ops, Op::Sym(SymId((i * n + j) as u32)));
+        }
+        let mut pivots = Vec::with_capacity(n);
+        for k in 0..n {
+            pivots.push(l[k * n + k]);
+            let d = push(&mut ops, Op::Mul(1.0, vec![(l[k * n + k], Num::rat(1, 2))]));
+            l[k * n + k] = d;
+            let inv = push(&mut ops, Op::Mul(1.0, vec![(d, Num::int(-1))]));
+            let below = self.pattern.below(k);
+            for &i in below {
+                l[k * n + i] = push(&mut ops, Op::Mul(1.0, vec![(l[k * n + i], one), (inv, one)]));
+            }
+            for (a, &i) in below.iter().enumerate() {
+                let lik = l[k * n + i];
+                for &j in &below[..=a] {
+                    let p = push(&mut ops, Op::Mul(1.0, vec![(lik, one), (l[k * n + j], one)]));
+                    let at = j * n + i;
+                    l[at] = push(&mut ops, Op::Add(0.0, vec![(1.0, l[at]), (-1.0, p)]));
+                }
+            }
+        }
+        let mut y: Vec<usize> = order.iter().map(|&o| push(&mut ops, Op::Sym(SymId((n * n + o) as u32)))).collect();
+        for k in 0..n {
+            let inv = push(&mut ops, Op::Mul(1.0, vec![(l[k * n + k], Num::int(-1))]));
+            let yk = push(&mut ops, Op::Mul(1.0, vec![(y[k], one), (inv, one)]));
+            y[k] = yk;
+            for &i in self.pattern.below(k) {
+                let p = push(&mut ops, Op::Mul(1.0, vec![(l[k * n + i], one), (yk, one)]));
+                y[i] = push(&mut ops, Op::Add(0.0, vec![(1.0, y[i]), (-1.0, p)]));
+            }
+        }
+        for k in (0..n).rev() {
+            let mut acc = y[k];
+            for &i in self.pattern.below(k) {
+                let p = push(&mut ops, Op::Mul(1.0, vec![(l[k * n + i], one), (y[i], one)]));
+                acc = push(&mut ops, Op::Add(0.0, vec![(1.0, acc), (-1.0, p)]));
+            }
+            let inv = push(&mut ops, Op::Mul(1.0, vec![(l[k * n + k], Num::int(-1))]));
+            y[k] = push(&mut ops, Op::Mul(1.0, vec![(acc, one), (inv, one)]));
+        }
+        let mut outputs = vec![zero; n];
+        for k in 0..n {
+            outputs[order[k]] = y[k];
+        }
+        outputs.extend(pivots);
+        eom_tape::Tape { ops, outputs }
+    }
+
+    /// Tests the pivots of [`Elimination::tape`] (elimination order)
+    /// against the mass matrix `m` (row-major) as [`Elimination::solve`]
+    /// does: a pivot below `n ε M_jj`, or NaN, is a singular mass matrix.
+    pub fn check_pivots(&self, m: &[f64], pivots: &[f64]) -> Result<(), EvalError> {
+        let (n, order) = (self.pattern.n(), self.pattern.order());
+        for (k, &d) in pivots.iter().enumerate() {
+            let orig = m[order[k] * n + order[k]];
+            if d.is_nan() || d <= orig.abs() * f64::EPSILON * n as f64 {
+                return Err(EvalError::SingularMassMatrix);
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -198,6 +283,40 @@ mod tests {
         let f = DVector::from_fn(13, |i, _| i as f64 - 5.0);
         let x = e.solve(&m, &f).unwrap_or_else(|_| DVector::zeros(13));
         assert!((&m * &x - &f).norm() < 1e-12 * f.norm());
+    }
+
+    /// The solve as a tape gives the loops' solution to rounding, on a
+    /// star, a chain with fill and a dense matrix; its pivots flag a
+    /// singular matrix.
+    #[test]
+    fn the_solve_tape_is_the_solve() {
+        let star: Vec<(usize, usize)> = (1..13).map(|i| (i, 0)).collect();
+        let chain: Vec<(usize, usize)> = (1..9).map(|i| (i, i - 1)).chain([(8, 0), (5, 2)]).collect();
+        let dense: Vec<(usize, usize)> = (0..6).flat_map(|i| (0..=i).map(move |j| (i, j))).collect();
+        for (n, pattern) in [(13, star), (9, chain), (6, dense)] {
+            let e = Elimination::new(n, &pattern);
+            let m = random_spd(n, &pattern, 11);
+            let f = DVector::from_fn(n, |i, _| 0.5 * i as f64 - 1.0);
+            let x = e.solve(&m, &f).unwrap_or_else(|_| DVector::zeros(n));
+            let tape = e.tape();
+            let mut syms: Vec<f64> = (0..n * n).map(|k| m[(k / n, k % n)]).collect();
+            syms.extend(f.iter());
+            let out = tape.eval(&syms, &mut Vec::new());
+            let (xt, pivots) = out.split_at(n);
+            let err = x.iter().zip(xt).fold(0.0f64, |a, (p, q)| a.max((p - q).abs()));
+            assert!(err < 1e-12 * x.norm(), "n = {n}: {err:e}");
+            assert!(e.check_pivots(&syms[..n * n], pivots).is_ok());
+            // a zero diagonal entry (a massless velocity) is singular
+            let mut z = m.clone();
+            for j in 0..n {
+                z[(0, j)] = 0.0;
+                z[(j, 0)] = 0.0;
+            }
+            let mut zs: Vec<f64> = (0..n * n).map(|k| z[(k / n, k % n)]).collect();
+            zs.extend(f.iter());
+            let out = tape.eval(&zs, &mut Vec::new());
+            assert_eq!(e.check_pivots(&zs[..n * n], &out[n..]), Err(EvalError::SingularMassMatrix), "n = {n}");
+        }
     }
 
     #[test]

@@ -6,18 +6,17 @@
 //! One tape evaluation gives `M(q, p, t)`, `f(q, w, p, u, t)`,
 //! `der(q) = B(q) w`, the energies and the kinematic singularity measure
 //! ([`eom_tape::layout`]); the accelerations are the Cholesky solve of
-//! `M der(w) = f`, following the mass matrix's structural zeros where that
-//! saves work ([`crate::Elimination`]). The tape reads a vector of symbol values: time, the
+//! `M der(w) = f` over the mass matrix's structural non-zeros, itself a
+//! program ([`crate::Elimination::tape`]) evaluated by the same engine. The tape reads a vector of symbol values: time, the
 //! state `x = (q, w)`, parameters, their rates and inputs, at the slots the
 //! [`TapeLayout`] names. States in a unit-norm group (quaternions) are
 //! evaluated normalized, as compiled models evaluate them, so that drift of
 //! an integrator's state never reaches the equations.
 
 use crate::model::{Energy, groups_drifted, kinematic_check, normalize_groups, taylor};
-use crate::{Elimination, EvalError, System, solve_spd};
+use crate::{Elimination, EvalError, System};
 use eom_tape::layout::{Values, fixed_outputs, split_outputs};
 use eom_tape::{Evaluate, Op, Program, Tape};
-use nalgebra::{DMatrix, DVector};
 use std::cell::RefCell;
 
 /// Where a tape reads time and state, and how its parameters move.
@@ -87,10 +86,14 @@ pub struct TapeModel {
     pub layout: TapeLayout,
     program: Program,
     compiled: Option<Box<dyn Evaluate>>,
-    /// The pattern-following Cholesky of the mass matrix's structural
-    /// non-zeros (its entries the tape does not write as the constant 0),
-    /// where it saves work over the dense one.
-    elimination: Option<Elimination>,
+    /// The Cholesky factorization of the mass matrix over its structural
+    /// non-zeros (the entries the tape does not write as the constant 0,
+    /// in a minimum-degree order): its plan, and its solve as a program
+    /// ([`Elimination::tape`]), evaluated by the same engine as the
+    /// equations.
+    elimination: Elimination,
+    solve: Program,
+    compiled_solve: Option<Box<dyn Evaluate>>,
 }
 
 thread_local! {
@@ -119,8 +122,9 @@ impl TapeModel {
         let zero = |slot: usize| matches!(tape.ops.get(slot), Some(Op::Const(c)) if *c == 0.0);
         let pattern: Vec<(usize, usize)> =
             (0..nv * nv).filter(|&k| !zero(tape.outputs[k])).map(|k| (k / nv, k % nv)).collect();
-        let elimination = Some(Elimination::new(nv, &pattern)).filter(Elimination::saves_work);
-        Ok(TapeModel { layout, program: tape.program(), compiled: None, elimination })
+        let elimination = Elimination::new(nv, &pattern);
+        let solve = elimination.tape().program();
+        Ok(TapeModel { layout, program: tape.program(), compiled: None, elimination, solve, compiled_solve: None })
     }
 
     /// The program the interpreter evaluates (what another engine
@@ -129,21 +133,33 @@ impl TapeModel {
         &self.program
     }
 
-    /// The model evaluated by `evaluator`, a compiled form of
-    /// [`TapeModel::program`]: refused unless it reads no more symbols and
-    /// writes as many outputs.
-    pub fn with_evaluator(mut self, evaluator: Box<dyn Evaluate>) -> Result<TapeModel, String> {
-        if evaluator.outputs() != self.program.output_slots().len() || evaluator.symbols() > self.layout.symbols {
-            return Err(format!(
-                "an evaluator of {} outputs reading {} symbols for a program of {} outputs and {} symbols",
-                evaluator.outputs(),
-                evaluator.symbols(),
-                self.program.output_slots().len(),
-                self.layout.symbols
-            ));
+    /// The solve of `M der(w) = f` as a program (what another engine
+    /// compiles beside [`TapeModel::program`]).
+    pub fn solve_program(&self) -> &Program {
+        &self.solve
+    }
+
+    /// The model evaluated by another engine: `compile` turns the
+    /// equations' program and the solve's into evaluators of the same
+    /// outputs (the JIT). If it fails, the model is returned unchanged
+    /// (interpreted) with the error.
+    pub fn compiled_with<E>(
+        mut self,
+        compile: impl Fn(&Program) -> Result<Box<dyn Evaluate>, E>,
+    ) -> Result<TapeModel, (TapeModel, E)> {
+        let both = compile(&self.program).and_then(|m| compile(&self.solve).map(|s| (m, s)));
+        match both {
+            Ok((m, s)) => {
+                assert!(
+                    m.outputs() == self.program.output_slots().len() && s.outputs() == self.solve.output_slots().len(),
+                    "an engine's evaluator writes the outputs of the program it compiled"
+                );
+                self.compiled = Some(m);
+                self.compiled_solve = Some(s);
+                Ok(self)
+            }
+            Err(e) => Err((self, e)),
         }
-        self.compiled = Some(evaluator);
-        Ok(self)
     }
 
     /// The engine that evaluates the tape: `"interpreter"` or `"jit"`.
@@ -153,6 +169,10 @@ impl TapeModel {
 
     fn evaluator(&self) -> &dyn Evaluate {
         self.compiled.as_deref().unwrap_or(&self.program)
+    }
+
+    fn solver(&self) -> &dyn Evaluate {
+        self.compiled_solve.as_deref().unwrap_or(&self.solve)
     }
 
     /// Number of coordinates.
@@ -236,15 +256,26 @@ impl TapeModel {
         let (nq, nv) = (self.nq(), self.nv());
         self.with_values(syms, |v| {
             kinematic_check(v.margin)?;
-            let (mut m, mut f) = (DMatrix::from_row_slice(nv, nv, v.mass), DVector::from_column_slice(v.forces));
-            crate::lock(m.as_mut_slice(), f.as_mut_slice(), locked);
-            // (the mass is symmetric: its row-major entries read as columns)
-            let a = match &self.elimination {
-                Some(e) => e.solve(&m, &f)?,
-                None => solve_spd(m, &f)?,
-            };
+            // the solve's symbols: M (row-major) then f, the locked
+            // velocities' rows and columns made the identity's
+            let mut mf = Vec::with_capacity(nv * nv + nv);
+            mf.extend_from_slice(v.mass);
+            mf.extend_from_slice(v.forces);
+            let (m, f) = mf.split_at_mut(nv * nv);
+            crate::lock(m, f, locked);
+            if f.iter().any(|x| !x.is_finite()) {
+                return Err(EvalError::NonFinite { what: "force vector".into() });
+            }
+            if m.iter().any(|x| !x.is_finite()) {
+                return Err(EvalError::NonFinite { what: "mass matrix".into() });
+            }
+            let mut out = vec![0.0; 2 * nv];
+            let mut work = WORK.with(std::cell::Cell::take);
+            self.solver().eval_into(&mf, &mut work, &mut out);
+            WORK.with(|w| w.set(work));
+            self.elimination.check_pivots(&mf[..nv * nv], &out[nv..])?;
             dx[..nq].copy_from_slice(v.rates);
-            dx[nq..].copy_from_slice(a.as_slice());
+            dx[nq..].copy_from_slice(&out[..nv]);
             if let Some(i) = dx.iter().position(|d| !d.is_finite()) {
                 return Err(EvalError::NonFinite { what: format!("der(x)[{i}]") });
             }

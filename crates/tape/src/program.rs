@@ -107,6 +107,50 @@ impl Tape {
     }
 }
 
+/// A sum `c + Σ k x` as every engine evaluates it: left to right from the
+/// first term where `c = 0` (else from `c`), a term of coefficient 1 added,
+/// of −1 subtracted, any other `+ k·x` (each exactly the `+ k·x` it
+/// stands for, but for the sign of a zero sum).
+pub fn sum(c: f64, terms: &[(f64, u32)], x: impl Fn(u32) -> f64) -> f64 {
+    let term = |k: f64, v: f64| {
+        if k == 1.0 {
+            v
+        } else if k == -1.0 {
+            -v
+        } else {
+            k * v
+        }
+    };
+    let (mut acc, rest) = match terms.split_first() {
+        Some((&(k, i), rest)) if c == 0.0 => (term(k, x(i)), rest),
+        _ => (c, terms),
+    };
+    for &(k, i) in rest {
+        let v = x(i);
+        acc = if k == 1.0 {
+            acc + v
+        } else if k == -1.0 {
+            acc - v
+        } else {
+            acc + k * v
+        };
+    }
+    acc
+}
+
+/// A product `c Π x^p` as every engine evaluates it: left to right from
+/// the first factor where `c = 1` (else from `c`).
+pub fn product(c: f64, factors: &[(u32, Power)], x: impl Fn(u32) -> f64) -> f64 {
+    let (mut acc, rest) = match factors.split_first() {
+        Some((&(i, p), rest)) if c == 1.0 => (p.apply(x(i)), rest),
+        _ => (c, factors),
+    };
+    for &(i, p) in rest {
+        acc *= p.apply(x(i));
+    }
+    acc
+}
+
 /// One instruction of a [`Program`], as [`Program::instructions`] gives it
 /// to another evaluator (the JIT): what it computes, and in which order,
 /// is what [`Program::eval`] computes. Operands are earlier slots.
@@ -116,14 +160,14 @@ pub enum Instr<'a> {
     Const(f64),
     /// Symbol value `syms[i]`.
     Sym(u32),
-    /// `c + Σ k x` folded left to right: `((c + k₀ x₀) + k₁ x₁) + …`.
+    /// `c + Σ k x` folded left to right as [`sum`] does.
     Add {
         /// The constant.
         c: f64,
         /// The terms `(k, slot)`.
         terms: &'a [(f64, u32)],
     },
-    /// `c Π x^p` folded left to right: `((c · x₀^p₀) · x₁^p₁) · …`.
+    /// `c Π x^p` folded left to right as [`product`] does.
     Mul {
         /// The coefficient.
         c: f64,
@@ -234,13 +278,13 @@ impl Program {
                 Code::Sym(s) => syms[s as usize],
                 Code::Add { c, end } => {
                     let end = end as usize;
-                    let v = self.terms[t..end].iter().fold(c, |acc, &(k, i)| acc + k * work[i as usize]);
+                    let v = sum(c, &self.terms[t..end], |i| work[i as usize]);
                     t = end;
                     v
                 }
                 Code::Mul { c, end } => {
                     let end = end as usize;
-                    let v = self.factors[f..end].iter().fold(c, |acc, &(i, p)| acc * p.apply(work[i as usize]));
+                    let v = product(c, &self.factors[f..end], |i| work[i as usize]);
                     f = end;
                     v
                 }
