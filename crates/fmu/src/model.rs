@@ -26,7 +26,7 @@ fn compiled(tape: TapeModel) -> TapeModel {
     }
     let jit =
         |p: &eom_tape::Program| eom_jit::JitProgram::compile(p).map(|j| Box::new(j) as Box<dyn eom_tape::Evaluate>);
-    tape.compiled_with(jit).unwrap_or_else(|(interpreted, _)| interpreted)
+    tape.compiled_with(jit).0
 }
 
 /// A loaded model: the tape evaluator of its description's layout.

@@ -47,8 +47,7 @@ pub fn with_engine(model: TapeModel, engine: Engine) -> (TapeModel, Option<Strin
     }
     let jit = |p: &eom_tape::Program| JitProgram::compile(p).map(|j| Box::new(j) as Box<dyn eom_tape::Evaluate>);
     match model.compiled_with(jit) {
-        Ok(m) => (m, None),
-        Err((m, JitError::Unsupported(_) | JitError::TooLarge(_))) => (m, None),
-        Err((m, e)) => (m, Some(e.to_string())),
+        (m, None | Some(JitError::Unsupported(_) | JitError::TooLarge(_))) => (m, None),
+        (m, Some(e)) => (m, Some(e.to_string())),
     }
 }

@@ -142,11 +142,11 @@ impl TapeModel {
     /// The model evaluated by another engine: `compile` turns the
     /// equations' program and the solve's into evaluators of the same
     /// outputs (the JIT). If it fails, the model is returned unchanged
-    /// (interpreted) with the error.
+    /// (interpreted) with the error beside it.
     pub fn compiled_with<E>(
         mut self,
         compile: impl Fn(&Program) -> Result<Box<dyn Evaluate>, E>,
-    ) -> Result<TapeModel, (TapeModel, E)> {
+    ) -> (TapeModel, Option<E>) {
         let both = compile(&self.program).and_then(|m| compile(&self.solve).map(|s| (m, s)));
         match both {
             Ok((m, s)) => {
@@ -156,9 +156,9 @@ impl TapeModel {
                 );
                 self.compiled = Some(m);
                 self.compiled_solve = Some(s);
-                Ok(self)
+                (self, None)
             }
-            Err(e) => Err((self, e)),
+            Err(e) => (self, Some(e)),
         }
     }
 
