@@ -2,8 +2,8 @@
 //! launcher (2 tanks × 3 modes × 2 bending modes) at its bundled lift-off
 //! state (`models/states/launcher.json`), ns per call.
 //!
-//! * `fmu_tape`: the generic evaluator of the FMU binary (the tape
-//!   interpreted, dense Cholesky), [`eom_runtime::TapeModel::derivatives`];
+//! * `fmu_tape`: the generic evaluator of the FMU binary (the tape compiled
+//!   by the JIT at instantiation, its solve too), [`eom_runtime::TapeModel::derivatives`];
 //! * `fmu_call`: the same through the instance, as `fmi3GetContinuousStateDerivatives`
 //!   and `fmi2GetDerivatives` run it (a copy of the symbol vector per call);
 //! * `compiled`: the macro's code for the same model and point,
