@@ -134,13 +134,13 @@ mod tests {
     use super::*;
     use crate::environment::atmosphere::us76;
 
-    #[test]
-    fn angles_and_force_of_a_small_cross_flow() {
-        let air = us76(0.0);
-        let a = Aerodynamics {
-            reference_area: 2.0,
-            mach: vec![0.0, 1.0],
-            axial_coefficient: vec![0.3, 0.5],
+    /// A slender body's aerodynamics of slope 3/rad and centre of
+    /// pressure 10 m, with no other table.
+    fn aero(reference_area: f64, mach: Vec<f64>, axial_coefficient: Vec<f64>) -> Aerodynamics {
+        Aerodynamics {
+            reference_area,
+            mach,
+            axial_coefficient,
             normal_slope: 3.0,
             center_of_pressure: 10.0,
             normal_slope_by_mach: None,
@@ -150,7 +150,13 @@ mod tests {
             center_of_pressure_by_mach_alpha: None,
             pitch_damping: None,
             pitch_damping_by_mach: None,
-        };
+        }
+    }
+
+    #[test]
+    fn angles_and_force_of_a_small_cross_flow() {
+        let air = us76(0.0);
+        let a = aero(2.0, vec![0.0, 1.0], vec![0.3, 0.5]);
         // 100 m/s along x, 2 m/s from below (air-relative w > 0)
         let d = air_data(&Vector3::new(100.0, 0.0, 2.0), &air);
         assert!((d.alpha - 0.02f64.atan()).abs() < 1e-15 && d.beta == 0.0);
@@ -168,20 +174,7 @@ mod tests {
     /// constants when there is no table.
     #[test]
     fn normal_slope_and_centre_of_pressure_follow_their_tables() {
-        let mut a = Aerodynamics {
-            reference_area: 2.0,
-            mach: vec![0.5, 1.0, 2.0],
-            axial_coefficient: vec![0.3, 0.5, 0.4],
-            normal_slope: 3.0,
-            center_of_pressure: 10.0,
-            normal_slope_by_mach: None,
-            center_of_pressure_by_mach: None,
-            alpha_deg: None,
-            normal_slope_by_mach_alpha: None,
-            center_of_pressure_by_mach_alpha: None,
-            pitch_damping: None,
-            pitch_damping_by_mach: None,
-        };
+        let mut a = aero(2.0, vec![0.5, 1.0, 2.0], vec![0.3, 0.5, 0.4]);
         assert_eq!((normal_slope(&a, 1.5, 0.0), center_of_pressure(&a, 1.5, 0.0)), (3.0, 10.0));
         a.normal_slope_by_mach = Some(vec![2.0, 3.0, 2.6]);
         a.center_of_pressure_by_mach = Some(vec![12.0, 11.0, 9.0]);
@@ -207,18 +200,9 @@ mod tests {
     fn the_normal_force_follows_the_total_angle() {
         let air = us76(0.0);
         let mut a = Aerodynamics {
-            reference_area: 2.0,
-            mach: vec![0.0, 1.0],
-            axial_coefficient: vec![0.3, 0.3],
-            normal_slope: 3.0,
-            center_of_pressure: 10.0,
-            normal_slope_by_mach: None,
-            center_of_pressure_by_mach: None,
             alpha_deg: Some(vec![0.0, 20.0]),
             normal_slope_by_mach_alpha: Some(vec![vec![3.0, 7.0], vec![3.0, 7.0]]),
-            center_of_pressure_by_mach_alpha: None,
-            pitch_damping: None,
-            pitch_damping_by_mach: None,
+            ..aero(2.0, vec![0.0, 1.0], vec![0.3, 0.3])
         };
         // α = atan(3/100), β = atan(4/100)
         let d = air_data(&Vector3::new(100.0f64, 4.0, 3.0), &air);
@@ -249,20 +233,7 @@ mod tests {
     #[test]
     fn pitch_damping_opposes_the_rates() {
         let air = us76(0.0);
-        let mut a = Aerodynamics {
-            reference_area: 1.3273,
-            mach: vec![0.0, 1.0],
-            axial_coefficient: vec![0.3, 0.3],
-            normal_slope: 3.0,
-            center_of_pressure: 10.0,
-            normal_slope_by_mach: None,
-            center_of_pressure_by_mach: None,
-            alpha_deg: None,
-            normal_slope_by_mach_alpha: None,
-            center_of_pressure_by_mach_alpha: None,
-            pitch_damping: None,
-            pitch_damping_by_mach: None,
-        };
+        let mut a = aero(1.3273, vec![0.0, 1.0], vec![0.3, 0.3]);
         let d = air_data(&Vector3::new(200.0f64, 0.0, 0.0), &air);
         let om = Vector3::new(0.3f64, 0.02, -0.01);
         assert_eq!(damping_moment(&a, &d, air.density, 1.3, &om), Vector3::zeros());
