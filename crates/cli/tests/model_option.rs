@@ -92,3 +92,37 @@ fn an_edited_launcher_flies_and_a_scenario_of_other_sizes_is_refused() {
     assert_eq!(code, Some(0), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The engines behind the command line: `eom eval` and `eom simulate` print
+/// the same bytes with `--engine jit` and `--engine interpreter`; `--bench`
+/// prints its one JSON line naming the engine; a bad engine or bench count,
+/// or `--engine` without `--model` on a flight, is refused with exit 2.
+#[test]
+fn both_engines_give_the_same_output_and_bad_choices_are_refused() {
+    let (model, state) = (model_path("models/examples/slosh_cart.eom"), model_path("models/states/slosh_cart.json"));
+    let run = |cmd: &[&str], engine: &str| {
+        let mut args = cmd.to_vec();
+        args.extend(["--engine", engine]);
+        let (code, out, err) = eom(&args);
+        assert_eq!(code, Some(0), "{err}");
+        out
+    };
+    let eval = ["eval", model.as_str(), "--state", state.as_str()];
+    assert_eq!(run(&eval, "jit"), run(&eval, "interpreter"));
+    let sim = ["simulate", model.as_str(), "--state", state.as_str(), "--until", "0.5"];
+    assert_eq!(run(&sim, "jit"), run(&sim, "interpreter"));
+    let mut bench = eval.to_vec();
+    bench.extend(["--bench", "10"]);
+    let line: serde_json::Value = serde_json::from_str(&run(&bench, "jit")).unwrap_or_default();
+    assert_eq!((line["engine"].as_str(), line["evaluations"].as_u64()), (Some("jit"), Some(10)), "{line}");
+    assert!(line["ns_per_evaluation"].as_f64().is_some_and(|x| x > 0.0) && line["compile_ms"].as_f64().is_some());
+    for bad in [vec!["--engine", "llvm"], vec!["--bench", "0"]] {
+        let mut args = eval.to_vec();
+        args.extend(bad.iter().copied());
+        let (code, _, err) = eom(&args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+    }
+    let (code, _, err) = eom(&["fly", "--engine", "interpreter", "--check"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--model"), "{err}");
+}

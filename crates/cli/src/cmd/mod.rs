@@ -82,6 +82,11 @@ pub struct ModelArg {
     /// model whose sizes the scenario's fit)
     #[arg(long, value_name = "FILE.eom")]
     pub model: Option<PathBuf>,
+    /// What evaluates a `--model` file's tape: `jit` (native code
+    /// compiled when the model is loaded) or `interpreter`; both give the
+    /// same results bit for bit
+    #[arg(long, value_name = "ENGINE", default_value = "jit", requires = "model")]
+    pub engine: Engine,
 }
 
 impl ModelArg {
@@ -92,7 +97,7 @@ impl ModelArg {
         let Some(path) = &self.model else { return Ok(None) };
         let src = read(path)?;
         let name = path.display().to_string();
-        eom::flight::model::LauncherModel::derive(&src, &name).map(Some).map_err(|e| Fail(2, e))
+        eom::flight::model::LauncherModel::derive_with(&src, &name, self.engine).map(Some).map_err(|e| Fail(2, e))
     }
 }
 

@@ -57,11 +57,15 @@ pub fn layout_of(m: &eom_symbolic::elaborate::Model) -> Layout {
 }
 
 impl Derived {
-    /// Derives the model file text `src` read from `origin`; `Err` with
-    /// every model error as `origin:line:column: message`, or the
-    /// contract's problems.
-    pub fn from_text(src: &str, origin: &str) -> Result<Derived, String> {
-        let interpreter = Interpreter::from_text(src).map_err(|e| e.with_file(origin))?;
+    /// Derives the model file text `src` read from `origin`, its tape
+    /// evaluated by `engine`; `Err` with every model error as
+    /// `origin:line:column: message`, or the contract's problems.
+    pub fn from_text(src: &str, origin: &str, engine: eom_interpreter::engine::Engine) -> Result<Derived, String> {
+        let eq = eom_symbolic::mechanics::derive_text(src).map_err(|e| e.with_file(origin))?;
+        let (interpreter, error) = Interpreter::with_engine(eq, engine);
+        if let Some(e) = error {
+            return Err(format!("{origin}: the JIT failed ({e}); try --engine interpreter"));
+        }
         Self::new(interpreter, src).map_err(|e| format!("{origin}: {e}"))
     }
 

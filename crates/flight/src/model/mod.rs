@@ -12,6 +12,7 @@ pub mod equations;
 pub use contract::{ContractError, MAX_BENDING, Shape};
 pub use equations::{Equations, Terms, Values};
 
+use eom_interpreter::engine::Engine;
 use std::sync::{Arc, OnceLock};
 
 /// A launcher model: a cheap handle (shared) to its equations.
@@ -108,7 +109,12 @@ impl LauncherModel {
     /// A launcher model derived from the model file text `src` read from
     /// `origin` (a path, for messages), evaluated from its tape.
     pub fn derive(src: &str, origin: &str) -> Result<LauncherModel, String> {
-        let d = derived::Derived::from_text(src, origin)?;
+        Self::derive_with(src, origin, Engine::Jit)
+    }
+
+    /// [`LauncherModel::derive`] with the tape evaluated by `engine`.
+    pub fn derive_with(src: &str, origin: &str, engine: Engine) -> Result<LauncherModel, String> {
+        let d = derived::Derived::from_text(src, origin, engine)?;
         Ok(LauncherModel { equations: Arc::new(d), origin: origin.to_string(), source: Some(src.into()) })
     }
 
