@@ -188,6 +188,25 @@ fn singular_mass_matrix_stops_with_time_and_state() {
     assert!(msg.contains("t = 0 s") && msg.contains("x = 0e0") && msg.contains("der(x) = 1e0"), "{msg}");
 }
 
+/// A fixed-step run of more than the solver crate's default 10 000 steps
+/// (it stopped there once: 0.001 s over 10 s) ends at its final time, as
+/// many steps as the span takes, on the spring's closed form.
+#[test]
+fn rk4_runs_as_many_steps_as_the_span_takes() {
+    let (m, k) = (1.0, 4.0);
+    let sys = Compiled::<Spring, _, 1, 1>::new(SpringParameters { m, k, c: 0.0 }, no_drive);
+    let opts = Options { method: Method::Rk4 { h: 1e-3 }, output_step: None, ..Options::default() };
+    let mut last = (0.0, vec![]);
+    let stats = integrate(&sys, 0.0, &[1.0, 0.0], 12.0, &opts, &mut |t, x| {
+        last = (t, x.to_vec());
+        Ok(())
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!((last.0 - 12.0).abs() < 1e-9, "ended at {}", last.0);
+    assert!((12_000..=12_002).contains(&stats.accepted), "{} steps", stats.accepted);
+    assert!((last.1[0] - (12.0 * 2.0f64).cos()).abs() < 1e-9, "{:?}", last.1);
+}
+
 #[test]
 fn non_finite_input_stops_with_time_and_state() {
     let p = CartPoleParameters { mc: 1.0, mp: 0.1, l: 0.5, g: 9.81, c_cart: 0.0, c_pivot: 0.0 };

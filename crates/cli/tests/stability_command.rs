@@ -18,6 +18,9 @@ fn bad_times_exit_2_and_write_nothing() {
         ("1:1:500", "≤ 120"),
         ("1:1", "A:STEP:B"),
         ("a:1:3", "A:STEP:B"),
+        // a step so small that the count overflows (it panicked once)
+        ("1:1e-300:100", "at most 100000"),
+        ("1:1e-5:100", "at most 100000"),
     ] {
         let run = eom(&["stability", "--times", times, "--out", o, "--quiet"]);
         assert_eq!(run.status.code(), Some(2), "{times}");

@@ -198,7 +198,18 @@ pub fn integrate_with_steps(
             if !(h > 0.0 && h.is_finite()) {
                 return Err(fail(SimErrorKind::BadInput(format!("RK4 step {h} must be positive")), t0, x0.to_vec()));
             }
-            problem.method(ExplicitRungeKutta::rk4(h)).solout(&mut handler).solve()
+            // as many steps as the span takes (the solver crate's default
+            // stops at 10 000), and two to spare for the rounding of t
+            let steps = ((tf - t0) / h).ceil();
+            if steps.is_nan() || steps >= 1e12 {
+                return Err(fail(
+                    SimErrorKind::BadInput(format!("RK4 step {h} s over {} s: {steps:e} steps", tf - t0)),
+                    t0,
+                    x0.to_vec(),
+                ));
+            }
+            let method = ExplicitRungeKutta::rk4(h).max_steps(steps as usize + 2);
+            problem.method(method).solout(&mut handler).solve()
         }
         Method::Implicit { rtol, atol, h_max } => {
             let mut m = DiagonallyImplicitRungeKutta::kvaerno745()

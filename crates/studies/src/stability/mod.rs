@@ -203,6 +203,9 @@ pub struct Report {
     pub summary: StabilitySummary,
 }
 
+/// Most analysis times one `--times` may ask for.
+pub const MAX_TIMES: usize = 100_000;
+
 /// The analysis times `a, a + step, …, ≤ b` (checked).
 pub fn times(a: f64, step: f64, b: f64, duration: f64) -> Result<Vec<f64>, String> {
     if !(a.is_finite() && step.is_finite() && b.is_finite()) {
@@ -216,10 +219,13 @@ pub fn times(a: f64, step: f64, b: f64, duration: f64) -> Result<Vec<f64>, Strin
             "--times: expected 0 < A ≤ B ≤ {duration} s (the flight's duration; at t = 0 the vehicle is at rest and the air data have no derivative), got {a}:{step}:{b}"
         ));
     }
-    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
-    if n > 100_000 {
-        return Err(format!("--times: {n} times; at most 100000"));
+    // counted as a float before any conversion: a tiny step's count would
+    // saturate usize and wrap on the + 1
+    let count = ((b - a) / step + 1e-9).floor() + 1.0;
+    if count.is_nan() || count > MAX_TIMES as f64 {
+        return Err(format!("--times: {count:.3e} times; at most {MAX_TIMES} (a larger STEP)"));
     }
+    let n = count as usize;
     Ok((0..n).map(|i| a + i as f64 * step).collect())
 }
 
