@@ -51,6 +51,14 @@ pub enum TankError {
     /// Zero modes were asked for.
     #[error("at least one slosh mode is needed")]
     NoModes,
+    /// The model of sizes far outside any tank's overflows.
+    #[error("{what} is {value}: the sizes are far outside any tank's (the model overflows)")]
+    NotFinite {
+        /// Which quantity.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// The modes carry the whole liquid (no fixed mass left), which happens
     /// only for an extremely shallow fill.
     #[error("fill depth {depth} m is too shallow for a pendulum model with {modes} modes: no fixed mass is left")]
@@ -374,7 +382,25 @@ impl Tank {
         let h0 = -out.iter().map(|m| m.mass * m.bob).sum::<f64>() / m0;
         let series = InertiaSeries::new(r, rho, INERTIA_SERIES_TERMS.max(modes));
         let i0 = fixed_pitch_inertia_of(&series, h, modes, m0, h0);
-        Ok(PendulumModel { liquid_mass: m_f, modes: out, fixed: Fixed { mass: m0, position: h0, inertia: i0 } })
+        let model =
+            PendulumModel { liquid_mass: m_f, modes: out, fixed: Fixed { mass: m0, position: h0, inertia: i0 } };
+        // sizes far outside any tank's overflow f64 on the way (a 1e300 m
+        // diameter): refused, never printed as NaN
+        let mut values = vec![("liquid mass", model.liquid_mass)];
+        for k in &model.modes {
+            values.extend([
+                ("a mode's mass", k.mass),
+                ("a mode's length", k.length),
+                ("a mode's hinge", k.hinge),
+                ("a mode's frequency", k.frequency_hz),
+                ("a mode's damping ratio", k.damping_ratio),
+            ]);
+        }
+        values.extend([("the fixed mass", m0), ("its position", h0), ("its pitch inertia", i0)]);
+        if let Some(&(what, value)) = values.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(TankError::NotFinite { what, value });
+        }
+        Ok(model)
     }
 }
 

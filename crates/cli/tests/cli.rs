@@ -163,6 +163,10 @@ fn tank_prints_the_pendulum_model() {
         vec!["--diameter", "1", "--fill-height", "0", "--density", "800", "--modes", "2"],
         vec!["--diameter", "1", "--fill-height", "1", "--density", "800", "--modes", "0"],
         vec!["--diameter=-1", "--fill-height", "1", "--density", "800", "--modes", "2"],
+        // extreme but finite sizes: the model overflows (it printed NaN with exit 0)
+        vec!["--diameter", "1e300", "--fill-height", "1", "--density", "1000", "--modes", "3"],
+        vec!["--diameter", "1", "--fill-height", "1e300", "--density", "1000", "--modes", "3"],
+        vec!["--diameter", "1", "--fill-height", "1e-300", "--density", "1000", "--modes", "3"],
     ] {
         let mut args = vec!["tank"];
         args.extend(bad.iter());
