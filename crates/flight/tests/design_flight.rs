@@ -3,20 +3,13 @@
 //! the fixed-kick flight, fits a heavier vehicle that the fixed kick
 //! crashes, and says when no kick meets the target.
 
-use eom_flight::PAPER_SCENARIO;
 use eom_flight::error::FlyError;
 use eom_flight::guidance::{GravityTurn, Steering};
 use eom_flight::run::{Loads, design_case, fly_with, solve_kick, steering};
 use eom_flight::scenario::{GravityTurnSpec, Scenario};
 
-fn scenario(edits: &[(&str, &str)]) -> Scenario {
-    let mut s = PAPER_SCENARIO.to_string();
-    for (from, to) in edits {
-        assert!(s.contains(from), "the scenario has no `{from}`");
-        s = s.replacen(from, to, 1);
-    }
-    Scenario::from_toml(&s).unwrap_or_else(|e| panic!("{e:?}"))
-}
+mod common;
+use common::scenario;
 
 /// The burnout flight-path angle, deg, of the design flight of `gt`
 /// (flown here, not by the shooting).

@@ -9,14 +9,8 @@ use eom_flight::run::{fly_case, steering};
 use eom_flight::scenario::Scenario;
 use eom_flight::table::interp;
 
-fn scenario(edits: &[(&str, &str)]) -> Scenario {
-    let mut s = PAPER_SCENARIO.to_string();
-    for (from, to) in edits {
-        assert!(s.contains(from), "the scenario has no `{from}`");
-        s = s.replacen(from, to, 1);
-    }
-    Scenario::from_toml(&s).unwrap_or_else(|e| panic!("{e:?}"))
-}
+mod common;
+use common::scenario;
 
 fn fly(sc: &Scenario, case: &str) -> CaseRun {
     let st = steering(sc).unwrap_or_else(|e| panic!("{e}"));
@@ -225,22 +219,38 @@ fn the_mach_tables_act_where_the_mach_number_is() {
     assert!((dmy - expected).abs() < 1e-9 * expected.abs(), "ΔM_y {dmy} vs {expected}");
 }
 
+/// `f` at stations `step` apart over `length`, as a TOML list's items.
+fn sampled(length: f64, step: f64, f: &dyn Fn(f64) -> f64) -> String {
+    let xs = (0..=(length / step).round() as usize).map(|k| k as f64 * step);
+    xs.map(|x| format!("{:e}", f(x))).collect::<Vec<_>>().join(", ")
+}
+
 /// `[[bending.modes]]` tables of the uniform free–free beam's own shape
 /// and slope at 0.5 m stations, `n` of them (the scenario's modes).
 fn beam_tables(n: usize, length: f64, step: f64, extra: &str) -> String {
     let mut out = String::new();
     for i in 0..n {
         let m = eom_flight::vehicle::beam::Mode::free_free(i, length);
-        let xs: Vec<f64> = (0..=(length / step).round() as usize).map(|k| k as f64 * step).collect();
-        let list = |f: &dyn Fn(f64) -> f64| xs.iter().map(|&x| format!("{:e}", f(x))).collect::<Vec<_>>().join(", ");
         out += &format!(
             "\n[[bending.modes]]\nstations = [{}]\nshape = [{}]\nslope = [{}]\n{extra}",
-            list(&|x| x),
-            list(&|x| m.shape(x)),
-            list(&|x| m.slope(x))
+            sampled(length, step, &|x| x),
+            sampled(length, step, &|x| m.shape(x)),
+            sampled(length, step, &|x| m.slope(x))
         );
     }
     out
+}
+
+/// A `[[bending.modes.fills]]` entry at `time` (s) and `frequency_hz`:
+/// the 22 m uniform beam's mode `i` scaled by `scale`, at the 0.5 m
+/// stations of [`beam_tables`], then `extra`.
+fn beam_fill(i: usize, scale: f64, time: f64, frequency_hz: f64, extra: &str) -> String {
+    let m = eom_flight::vehicle::beam::Mode::free_free(i, 22.0);
+    format!(
+        "\n[[bending.modes.fills]]\ntime = {time:?}\nfrequency_hz = {frequency_hz:?}\nshape = [{}]\nslope = [{}]\n{extra}",
+        sampled(22.0, 0.5, &|x| scale * m.shape(x)),
+        sampled(22.0, 0.5, &|x| scale * m.slope(x))
+    )
 }
 
 /// Mode tables sampled from the uniform-beam shapes every 0.5 m fly
@@ -479,13 +489,7 @@ fn flow_curves_drain_their_integral() {
 fn fills_blend_the_mode_in_time() {
     let table = beam_tables(2, 22.0, 0.5, "generalized_mass = 4000.0\n");
     let m = eom_flight::vehicle::beam::Mode::free_free(0, 22.0);
-    let xs: Vec<f64> = (0..=44).map(|k| k as f64 * 0.5).collect();
-    let list = |f: &dyn Fn(f64) -> f64| xs.iter().map(|&x| format!("{:e}", f(x))).collect::<Vec<_>>().join(", ");
-    let fill = format!(
-        "\n[[bending.modes.fills]]\ntime = 100.0\nfrequency_hz = 4.5\nshape = [{}]\nslope = [{}]\ngeneralized_mass = 2000.0\n",
-        list(&|x| 0.5 * m.shape(x)),
-        list(&|x| 0.5 * m.slope(x))
-    );
+    let fill = beam_fill(0, 0.5, 100.0, 4.5, "generalized_mass = 2000.0\n");
     // the fill belongs to the first mode: insert it before the second table
     let split = table.match_indices("\n[[bending.modes]]").nth(1).map(|(i, _)| i).unwrap_or(0);
     let text = format!("{}{fill}{}", &table[..split], &table[split..]);
@@ -530,14 +534,7 @@ fn fills_blend_the_mode_in_time() {
 fn a_fill_equal_to_the_table_flies_the_same_flight() {
     let table = beam_tables(2, 22.0, 0.5, "");
     let base = scenario(&[("[wind]\n", &format!("{table}\n\n[wind]\n"))]);
-    let m = eom_flight::vehicle::beam::Mode::free_free(1, 22.0);
-    let xs: Vec<f64> = (0..=44).map(|k| k as f64 * 0.5).collect();
-    let list = |f: &dyn Fn(f64) -> f64| xs.iter().map(|&x| format!("{:e}", f(x))).collect::<Vec<_>>().join(", ");
-    let fill = format!(
-        "\n[[bending.modes.fills]]\ntime = 60.0\nfrequency_hz = 8.4\nshape = [{}]\nslope = [{}]\n",
-        list(&|x| m.shape(x)),
-        list(&|x| m.slope(x))
-    );
+    let fill = beam_fill(1, 1.0, 60.0, 8.4, "");
     let filled = scenario(&[("[wind]\n", &format!("{table}{fill}\n\n[wind]\n"))]);
     assert_eq!(filled.bending.modes.as_ref().map(|t| t[1].fills.len()), Some(1));
     let (a, b) = (fly(&base, "elastic_wind_quasi_static"), fly(&filled, "elastic_wind_quasi_static"));
