@@ -24,9 +24,7 @@ fn compiled(tape: TapeModel) -> TapeModel {
     if std::env::var(ENGINE_VARIABLE).is_ok_and(|v| v == "interpreter") {
         return tape;
     }
-    let jit =
-        |p: &eom_tape::Program| eom_jit::JitProgram::compile(p).map(|j| Box::new(j) as Box<dyn eom_tape::Evaluate>);
-    tape.compiled_with(jit).0
+    tape.compiled_with(eom_jit::JitProgram::evaluator).0
 }
 
 /// A loaded model: the tape evaluator of its description's layout.

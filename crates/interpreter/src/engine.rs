@@ -45,8 +45,7 @@ pub fn with_engine(model: TapeModel, engine: Engine) -> (TapeModel, Option<Strin
     if engine == Engine::Interpreter {
         return (model, None);
     }
-    let jit = |p: &eom_tape::Program| JitProgram::compile(p).map(|j| Box::new(j) as Box<dyn eom_tape::Evaluate>);
-    match model.compiled_with(jit) {
+    match model.compiled_with(JitProgram::evaluator) {
         (m, None | Some(JitError::Unsupported(_) | JitError::TooLarge(_))) => (m, None),
         (m, Some(e)) => (m, Some(e.to_string())),
     }

@@ -134,6 +134,12 @@ impl JitProgram {
         Ok(ids)
     }
 
+    /// [`JitProgram::compile`] as the evaluator an engine hands to the
+    /// runtime (`eom_runtime::TapeModel::compiled_with`).
+    pub fn evaluator(program: &Program) -> Result<Box<dyn Evaluate>, JitError> {
+        Self::compile(program).map(|j| Box::new(j) as Box<dyn Evaluate>)
+    }
+
     /// How long the compilation took.
     pub fn compile_time(&self) -> Duration {
         self.compile_time

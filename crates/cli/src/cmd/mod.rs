@@ -35,17 +35,22 @@ pub fn load(model: &Path) -> Result<Interpreter, Fail> {
 /// took to prepare the tape (the JIT's compilation), ms. A JIT that fails
 /// (a defect) is reported on stderr and the interpreter evaluates.
 pub fn load_with(model: &Path, engine: Engine) -> Result<(Interpreter, f64), Fail> {
-    let src = std::fs::read_to_string(model)
-        .map_err(|e| Fail(2, format!("cannot read model file `{}`: {e}", model.display())))?;
-    let eq =
-        eom::symbolic::mechanics::derive_text(&src).map_err(|e| Fail(2, e.with_file(&model.display().to_string())))?;
-    let (it, _) = Interpreter::with_engine(eq, Engine::Interpreter);
+    let (it, _) = Interpreter::with_engine(derive(model)?, Engine::Interpreter);
     let start = std::time::Instant::now();
     let (it, error) = it.into_engine(engine);
     if let Some(e) = error {
         eprintln!("warning: {e}; the interpreter evaluates the model");
     }
     Ok((it, start.elapsed().as_secs_f64() * 1e3))
+}
+
+/// Reads and derives a model file, without laying out its tape for an
+/// engine (for what needs the equations' names alone); exit 2 naming
+/// `file:line:column`.
+pub fn derive(model: &Path) -> Result<eom::symbolic::mechanics::equations::Equations, Fail> {
+    let src = std::fs::read_to_string(model)
+        .map_err(|e| Fail(2, format!("cannot read model file `{}`: {e}", model.display())))?;
+    eom::symbolic::mechanics::derive_text(&src).map_err(|e| Fail(2, e.with_file(&model.display().to_string())))
 }
 
 /// `--engine` of the commands that evaluate a model file's tape.

@@ -2,7 +2,6 @@
 //! flight (see [`eom::flight::sim::Flight::model_values`]).
 
 use super::{Fail, scenario};
-use eom::interp::Interpreter;
 use eom::state::{Point, to_json};
 use eom::symbolic::algebra::expr::SymKind;
 use std::collections::HashMap;
@@ -34,9 +33,10 @@ pub fn run(a: Args) -> Result<(), Fail> {
     let Args { scenario: scenario_path, case, at, model, out } = a;
     let (case, out) = (case.as_str(), out.as_path());
     let sc = scenario(scenario_path.as_deref(), &model)?;
-    let it = match model.model.as_deref() {
-        Some(m) => super::load(m)?,
-        None => Interpreter::from_text(eom::flight::launcher::MODEL_TEXT)
+    // the equations' names only: no tape laid out or compiled
+    let eq = match model.model.as_deref() {
+        Some(m) => super::derive(m)?,
+        None => eom::symbolic::mechanics::derive_text(eom::flight::launcher::MODEL_TEXT)
             .map_err(|e| Fail(1, e.with_file("models/launcher.eom (built in)")))?,
     };
     super::regular_out(out)?;
@@ -46,7 +46,7 @@ pub fn run(a: Args) -> Result<(), Fail> {
         e => Fail(2, e.to_string()),
     })?;
     let values: HashMap<String, f64> = flight.model_values(at, &x).into_iter().collect();
-    let eq = &it.eq;
+
     let mut point = Point { values: vec![0.0; eq.pool().symbols().len()], t: at };
     let mut missing = Vec::new();
     for (i, s) in eq.pool().symbols().iter().enumerate() {
@@ -69,7 +69,7 @@ pub fn run(a: Args) -> Result<(), Fail> {
             ),
         ));
     }
-    let text = serde_json::to_string_pretty(&to_json(eq, &point)).map_err(|e| Fail(1, e.to_string()))?;
+    let text = serde_json::to_string_pretty(&to_json(&eq, &point)).map_err(|e| Fail(1, e.to_string()))?;
     eom::flight::error::write_atomic(out, format!("{text}\n").as_bytes()).map_err(|e| Fail(2, e.to_string()))?;
     eprintln!("wrote {} (case {case}, t = {at} s)", out.display());
     Ok(())

@@ -135,7 +135,8 @@ impl Equations for Derived {
 
     fn jacobian_terms(&self, t: f64, q: &[f64], w: &[f64], v: &Values, acc: &[f64]) -> Result<Terms, EvalError> {
         let lin = self.linearizer.get_or_init(|| {
-            Interpreter::from_text(&self.source).map(|i| Linearizer::new(&i.eq)).map_err(|e| e.to_string())
+            // the equations alone: the Jacobians have their own tape
+            eom_symbolic::mechanics::derive_text(&self.source).map(|eq| Linearizer::new(&eq)).map_err(|e| e.to_string())
         });
         let lin = lin.as_ref().map_err(|e| EvalError::Callback(e.clone()))?;
         let [rates_x, rates_u, accel_x, accel_u] = lin.terms(&self.symbols(t, q, w, v), acc);

@@ -107,29 +107,17 @@ impl BendingMode {
 
     /// The natural frequency at `t`, rad/s.
     pub fn frequency(&self, t: f64) -> f64 {
-        self.frequency_and_rate(t).0
-    }
-
-    /// The natural frequency at `t`, rad/s, and its rate, rad/s².
-    pub fn frequency_and_rate(&self, t: f64) -> (f64, f64) {
-        let (a, b, s, ds) = self.span(t);
-        (a.frequency + s * (b.frequency - a.frequency), (b.frequency - a.frequency) * ds)
+        let (a, b, s, _) = self.span(t);
+        a.frequency + s * (b.frequency - a.frequency)
     }
 
     /// The generalized mass at `t`, kg, or `total` (the vehicle's mass,
     /// kg) where the fills give none.
     pub fn mass(&self, t: f64, total: f64) -> f64 {
-        self.mass_and_rate(t, total, 0.0).0
-    }
-
-    /// The generalized mass at `t`, kg, and its rate, kg/s; where the
-    /// fills give none, the vehicle's mass `total` (kg) and its rate
-    /// `total_rate` (kg/s).
-    pub fn mass_and_rate(&self, t: f64, total: f64, total_rate: f64) -> (f64, f64) {
-        let (a, b, s, ds) = self.span(t);
+        let (a, b, s, _) = self.span(t);
         match (a.mass, b.mass) {
-            (Some(x), Some(y)) => (x + s * (y - x), (y - x) * ds),
-            _ => (total, total_rate),
+            (Some(x), Some(y)) => x + s * (y - x),
+            _ => total,
         }
     }
 }
