@@ -12,7 +12,7 @@
 //!
 //! | feature | what it adds |
 //! |---|---|
-//! | `interpreter` | [`interp`]: a model file derived at run time and evaluated from its tape; [`state`]: state files; [`symbolic`]: the engine |
+//! | `interpreter` | [`interp`]: a model file derived at run time and evaluated from its tape; [`simulate`]: its trajectory; [`state`]: state files; [`symbolic`]: the engine |
 //! | `flight` | [`flight`]: the launcher's 6-DoF flight; [`studies`]: the `fly` report, stability, dispersion campaigns; [`models`]: tank and vehicle parameters |
 //! | `fmu` | [`fmu`]: a model file exported as an FMU (implies `interpreter`) |
 //!
@@ -31,7 +31,7 @@ pub use eom_runtime::{Compiled, Energy, Method, Model, Options, SimError, System
 pub use eom_runtime::__private;
 
 #[cfg(feature = "interpreter")]
-pub use eom_interpreter::{engine, interp, state};
+pub use eom_interpreter::{engine, interp, simulate, state};
 #[cfg(feature = "interpreter")]
 pub use eom_symbolic as symbolic;
 

@@ -48,6 +48,10 @@ pub enum FlyError {
         /// Why not.
         message: String,
     },
+    /// A stop was requested from outside ([`eom_runtime::interrupt`]): the
+    /// flights stopped where they were, nothing was written.
+    #[error("interrupted")]
+    Interrupted,
     /// A file could not be written.
     #[error("{path}: {error}")]
     Io {

@@ -295,8 +295,17 @@ pub fn fly_with(
         Some((reason, altitude, speed)) => {
             FlyError::Guard { case: case.name.clone(), time: error.t, reason, altitude, speed }
         }
-        None => FlyError::Simulation { case: case.name.clone(), error: Box::new(error) },
+        None => simulation(&case.name, error),
     })
+}
+
+/// The [`FlyError`] of an integration of case `case` that failed (or was
+/// interrupted: [`FlyError::Interrupted`]).
+fn simulation(case: &str, error: eom_runtime::SimError) -> FlyError {
+    match error.kind {
+        eom_runtime::SimErrorKind::Interrupted => FlyError::Interrupted,
+        _ => FlyError::Simulation { case: case.to_string(), error: Box::new(error) },
+    }
 }
 
 /// The flight of the case named `case` and its state at `at` s, flown
@@ -325,7 +334,7 @@ pub fn state_at(sc: &Scenario, case: &str, at: f64) -> Result<(Flight, Vec<f64>)
         last.copy_from_slice(x);
         Ok(())
     })
-    .map_err(|error| FlyError::Simulation { case: case.to_string(), error: Box::new(error) })?;
+    .map_err(|error| simulation(case, error))?;
     Ok((flight, last))
 }
 

@@ -216,3 +216,21 @@ impl Linearizer {
         Ok((ja, jb))
     }
 }
+
+/// The path of the first null in an [`Interpreter::eval_json`] output
+/// (`forces[2]`, `energy.kinetic`): a number that was not finite (JSON has
+/// none), so the evaluation is not a result.
+pub fn first_null(v: &Value) -> Option<String> {
+    null_at(v, "")
+}
+
+fn null_at(v: &Value, at: &str) -> Option<String> {
+    match v {
+        Value::Null => Some(at.to_string()),
+        Value::Array(a) => a.iter().enumerate().find_map(|(i, e)| null_at(e, &format!("{at}[{i}]"))),
+        Value::Object(o) => {
+            o.iter().find_map(|(k, e)| null_at(e, &if at.is_empty() { k.clone() } else { format!("{at}.{k}") }))
+        }
+        _ => None,
+    }
+}

@@ -45,6 +45,8 @@ pub enum SimErrorKind {
     BadInput(String),
     /// The implicit method's Newton iteration or linear algebra failed.
     Solver(String),
+    /// A stop was requested from outside the run ([`crate::interrupt`]).
+    Interrupted,
 }
 
 impl fmt::Display for SimErrorKind {
@@ -57,6 +59,7 @@ impl fmt::Display for SimErrorKind {
             SimErrorKind::Output(m) => write!(f, "output failed: {m}"),
             SimErrorKind::BadInput(m) => write!(f, "bad input: {m}"),
             SimErrorKind::Solver(m) => write!(f, "solver failure: {m}"),
+            SimErrorKind::Interrupted => write!(f, "interrupted"),
         }
     }
 }

@@ -16,6 +16,7 @@
 //! * [`record`]: CSV output written atomically (temporary file and rename);
 //! * [`tape_model`]: a model evaluated from its tape (the interpreter and
 //!   the FMUs: models the macro did not compile);
+//! * [`interrupt`]: a request to stop every integration in progress;
 //! * [`cpu`]: whether the processor has the features the build uses.
 //!
 //! Units are SI throughout; time is in seconds.
@@ -26,6 +27,7 @@ pub mod elimination;
 pub mod energy;
 pub mod error;
 pub mod integrate;
+pub mod interrupt;
 pub mod layout;
 pub mod linsolve;
 pub mod model;

@@ -12,6 +12,7 @@
 //!   flight ([`spline`]: the C² interpolation), and [`low_fill`]: the
 //!   cap on a flat bottom's pendulum length as it empties;
 //! * [`damping`]: damping ratios, given or from the geometry;
+//! * [`solve`]: one tank at one fill, by the method that applies;
 //! * [`model`]: the equivalent model's types.
 //!
 //! Positions in a [`PendulumModel`] are measured from the liquid's centre
@@ -27,12 +28,14 @@ pub mod low_fill;
 pub mod model;
 pub mod shape;
 pub mod sloshing;
+pub mod solve;
 pub mod spline;
 
 pub use cylinder::*;
 pub use damping::{Baffle, Damping, Surface, WallLaw};
 pub use error::TankError;
 pub use fill::FillTable;
-pub use model::{Fixed, Method, Mode, PendulumModel};
+pub use model::{Fixed, Method, Mode, PendulumModel, Report};
 pub use shape::{Contour, Shape};
 pub use sloshing::{Resolution, SloshMode, Sloshing};
+pub use solve::{Choice, pendulum_model};

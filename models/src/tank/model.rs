@@ -72,6 +72,38 @@ pub struct PendulumModel {
     pub fixed: Fixed,
 }
 
+/// A [`PendulumModel`] with its positions from the tank's lowest point
+/// (`eom tank --json`, `eom.tank` in Python): the modes' `hinge` and `bob`
+/// and the fixed mass's `position` are heights above the lowest inside
+/// point, m, positive toward the free surface.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Report {
+    /// `"closed_form"` or `"numerical"` ([`Method::name`]).
+    pub method: &'static str,
+    /// Liquid mass, kg.
+    pub liquid_mass: f64,
+    /// Height of the liquid's centre of mass above the lowest point, m.
+    pub liquid_center: f64,
+    /// The pendulums, mode 1 first.
+    pub modes: Vec<Mode>,
+    /// The fixed mass.
+    pub fixed: Fixed,
+}
+
+impl PendulumModel {
+    /// The model with its positions from the tank's lowest point.
+    pub fn report(&self) -> Report {
+        let z = self.liquid_center;
+        Report {
+            method: self.method.name(),
+            liquid_mass: self.liquid_mass,
+            liquid_center: z,
+            modes: self.modes.iter().map(|k| Mode { hinge: z + k.hinge, bob: z + k.bob, ..*k }).collect(),
+            fixed: Fixed { position: z + self.fixed.position, ..self.fixed },
+        }
+    }
+}
+
 impl fmt::Display for PendulumModel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(

@@ -42,7 +42,7 @@ pub fn run(a: Args) -> Result<(), Fail> {
         .eval_json(&point)
         .map_err(|e| Fail(1, format!("{e} at t = {} s, state {:?}", point.t, point.state(&it.eq))))?;
     // serde_json writes a non-finite number as null: a result, never
-    if let Some(path) = first_null(&out, "") {
+    if let Some(path) = eom::interp::first_null(&out) {
         return Err(Fail(
             1,
             format!(
@@ -78,16 +78,4 @@ fn bench(it: &eom::interp::Interpreter, point: &eom::state::Point, n: u64, compi
     });
     emit(format!("{line}\n"));
     Ok(())
-}
-
-/// The path of the first null (a non-finite number) in `v`.
-fn first_null(v: &serde_json::Value, at: &str) -> Option<String> {
-    match v {
-        serde_json::Value::Null => Some(at.to_string()),
-        serde_json::Value::Array(a) => a.iter().enumerate().find_map(|(i, e)| first_null(e, &format!("{at}[{i}]"))),
-        serde_json::Value::Object(o) => {
-            o.iter().find_map(|(k, e)| first_null(e, &if at.is_empty() { k.clone() } else { format!("{at}.{k}") }))
-        }
-        _ => None,
-    }
 }

@@ -64,13 +64,13 @@ pub fn run(a: Args) -> Result<(), Fail> {
         return Err(Fail(2, format!("--out `{}` must name a file ending in .fmu", out.display())));
     }
     super::regular_out(out)?;
-    if !(super::simulate::TOL_MIN..=super::simulate::TOL_MAX).contains(&tolerance) {
+    if !(eom::simulate::TOL_MIN..=eom::simulate::TOL_MAX).contains(&tolerance) {
         return Err(Fail(
             2,
             format!(
                 "--tolerance must be a number from {:e} to {:e}, got {tolerance}",
-                super::simulate::TOL_MIN,
-                super::simulate::TOL_MAX
+                eom::simulate::TOL_MIN,
+                eom::simulate::TOL_MAX
             ),
         ));
     }

@@ -1,7 +1,8 @@
 //! `eom simulate`: integrates an interpreted model file from a state.
 
 use super::{Fail, emit, load_with, read};
-use eom::runtime::{CsvRecorder, Method, Options, integrate};
+use eom::runtime::CsvRecorder;
+use eom::simulate::{Settings, columns, simulate};
 use eom::state::parse_state;
 use std::path::PathBuf;
 
@@ -44,12 +45,15 @@ pub enum MethodName {
     Implicit,
 }
 
-/// Smallest accepted `--tol` (below, round-off dominates every step).
-pub const TOL_MIN: f64 = 1e-14;
-/// Largest accepted `--tol`.
-pub const TOL_MAX: f64 = 1e-2;
-/// Most output rows `--until` and `--dt` may ask for.
-pub const MAX_ROWS: usize = 10_000_000;
+impl From<MethodName> for eom::simulate::MethodName {
+    fn from(m: MethodName) -> Self {
+        match m {
+            MethodName::Dopri5 => Self::Dopri5,
+            MethodName::Rk4 => Self::Rk4,
+            MethodName::Implicit => Self::Implicit,
+        }
+    }
+}
 
 /// Runs `eom simulate`.
 pub fn run(a: Args) -> Result<(), Fail> {
@@ -57,61 +61,23 @@ pub fn run(a: Args) -> Result<(), Fail> {
     let (model, state) = (model.as_path(), state.as_path());
     let (it, _) = load_with(model, engine.engine)?;
     let point = parse_state(&it.eq, &read(state)?).map_err(|e| Fail(2, e.to_string()))?;
-    if !(dt > 0.0 && dt.is_finite()) {
-        return Err(Fail(2, format!("--dt must be a positive number of seconds, got {dt}")));
-    }
-    if !(until > point.t && until.is_finite()) {
-        return Err(Fail(2, format!("--until must be after the state's time t = {} s, got {until}", point.t)));
-    }
-    if !(TOL_MIN..=TOL_MAX).contains(&tol) {
-        return Err(Fail(
-            2,
-            format!(
-                "--tol must be a number from {TOL_MIN:e} to {TOL_MAX:e} (relative and absolute error per step), got {tol}"
-            ),
-        ));
-    }
-    let rows = (until - point.t) / dt;
-    if rows > MAX_ROWS as f64 {
-        return Err(Fail(
-            2,
-            format!(
-                "--until and --dt ask for {rows:.3e} output rows; at most {MAX_ROWS} (raise --dt or lower --until)"
-            ),
-        ));
-    }
+    let settings = Settings { until, method: method.into(), dt, tol };
+    settings.check(point.t).map_err(|e| Fail(2, format!("--{}: {}", e.key, e.msg)))?;
     if let Some(path) = &out {
         super::regular_out(path)?;
         if path.as_os_str().to_string_lossy().ends_with('/') {
             return Err(Fail(2, format!("--out `{}` names a directory; give a file name", path.display())));
         }
     }
-    let sys = it.system(&point);
-    let method = match method {
-        MethodName::Dopri5 => Method::dopri5(tol),
-        MethodName::Rk4 => Method::Rk4 { h: dt },
-        MethodName::Implicit => Method::Implicit { rtol: tol, atol: tol, h_max: f64::INFINITY },
-    };
-    let opts = Options { method, output_step: Some(dt), ..Options::default() };
-    let mut header = vec!["t".to_string()];
-    header.extend(eom::System::state_names(&sys));
-    header.extend(["T".to_string(), "U".to_string(), "D".to_string()]);
+    let header = columns(it.tape_model());
     let x0 = point.state(&it.eq);
-    let row = |t: f64, x: &[f64]| -> Result<Vec<f64>, String> {
-        let e = eom::System::energy(&sys, t, x).map_err(|e| e.to_string())?;
-        let mut r = vec![t];
-        r.extend_from_slice(x);
-        r.extend([e.kinetic, e.potential, e.dissipation]);
-        Ok(r)
-    };
     match out {
         Some(path) => {
             let mut rec = CsvRecorder::create(&path, &header)
                 .map_err(|e| Fail(2, format!("cannot write `{}`: {e}", path.display())))?;
-            let stats = integrate(&sys, point.t, &x0, until, &opts, &mut |t, x| {
-                rec.row(&row(t, x)?).map_err(|e| e.to_string())
-            })
-            .map_err(|e| Fail(1, e.to_string()))?;
+            let stats =
+                simulate(it.tape_model(), &point, &x0, &settings, &mut |r| rec.row(r).map_err(|e| e.to_string()))
+                    .map_err(|e| Fail(1, e.to_string()))?;
             let rows = rec.rows();
             rec.finish().map_err(|e| Fail(1, format!("cannot write `{}`: {e}", path.display())))?;
             eprintln!(
@@ -125,8 +91,8 @@ pub fn run(a: Args) -> Result<(), Fail> {
         }
         None => {
             let mut lines = vec![header.join(",")];
-            integrate(&sys, point.t, &x0, until, &opts, &mut |t, x| {
-                lines.push(row(t, x)?.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(","));
+            simulate(it.tape_model(), &point, &x0, &settings, &mut |r| {
+                lines.push(r.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(","));
                 Ok(())
             })
             .map_err(|e| Fail(1, e.to_string()))?;

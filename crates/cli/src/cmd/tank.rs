@@ -4,7 +4,7 @@
 //! tank, a sphere or a wall contour.
 
 use super::{Fail, emit};
-use eom_models::tank::{Contour, Damping, PendulumModel, Resolution, Shape, Tank, TankError, sloshing};
+use eom_models::tank::{Choice, Contour, Damping, PendulumModel, Resolution, Shape, TankError, pendulum_model};
 
 /// The tank's shape.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -97,48 +97,21 @@ fn shape(a: &Args) -> Result<Shape, Fail> {
 
 /// The model the arguments ask for.
 pub fn model(a: &Args) -> Result<PendulumModel, Fail> {
-    let shape = shape(a)?;
-    shape.check().map_err(bad)?;
+    let choice = match a.method {
+        MethodArg::Auto => Choice::Auto,
+        MethodArg::Numerical => Choice::Numerical,
+    };
+    let resolution = Resolution { radial: a.mesh, axial: a.mesh };
     let damping = Damping::Ratio(a.damping);
-    match (shape.cylinder_diameter(), a.method) {
-        (Some(diameter), MethodArg::Auto) => {
-            if a.fill_height > shape.height() {
-                return Err(bad(TankError::NoFreeSurface { fill: a.fill_height, height: shape.height() }));
-            }
-            let tank = Tank { diameter, fill_height: a.fill_height, density: a.density };
-            tank.pendulum_model(a.modes, a.acceleration, damping).map_err(bad)
-        }
-        _ => {
-            let resolution = Resolution { radial: a.mesh, axial: a.mesh };
-            let s = sloshing::solve(&shape, a.fill_height, resolution).map_err(bad)?;
-            s.pendulum_model(a.density, a.modes, a.acceleration, &damping).map_err(bad)
-        }
-    }
+    pendulum_model(&shape(a)?, a.fill_height, a.density, a.modes, a.acceleration, &damping, choice, resolution)
+        .map_err(bad)
 }
 
 /// Runs `eom tank`.
 pub fn run(a: Args) -> Result<(), Fail> {
     let m = model(&a)?;
     if a.json {
-        let z = m.liquid_center;
-        let modes: Vec<serde_json::Value> = m
-            .modes
-            .iter()
-            .map(|k| {
-                serde_json::json!({
-                    "mass": k.mass, "length": k.length, "hinge": z + k.hinge, "bob": z + k.bob,
-                    "frequency_hz": k.frequency_hz, "damping_ratio": k.damping_ratio
-                })
-            })
-            .collect();
-        let out = serde_json::json!({
-            "method": m.method.name(),
-            "liquid_mass": m.liquid_mass,
-            "liquid_center": z,
-            "modes": modes,
-            "fixed": { "mass": m.fixed.mass, "position": z + m.fixed.position, "inertia": m.fixed.inertia },
-        });
-        emit(format!("{}\n", serde_json::to_string_pretty(&out).unwrap_or_default()));
+        emit(format!("{}\n", serde_json::to_string_pretty(&m.report()).unwrap_or_default()));
     } else {
         emit(format!("{m}\n"));
     }

@@ -62,6 +62,17 @@ impl Derived {
     /// `origin:line:column: message`, or the contract's problems.
     pub fn from_text(src: &str, origin: &str, engine: eom_interpreter::engine::Engine) -> Result<Derived, String> {
         let eq = eom_symbolic::mechanics::derive_text(src).map_err(|e| e.with_file(origin))?;
+        Self::from_equations(eq, src, origin, engine)
+    }
+
+    /// [`Derived::from_text`] of the model file text `src` already derived
+    /// as `eq`.
+    pub fn from_equations(
+        eq: eom_symbolic::mechanics::equations::Equations,
+        src: &str,
+        origin: &str,
+        engine: eom_interpreter::engine::Engine,
+    ) -> Result<Derived, String> {
         let (interpreter, error) = Interpreter::with_engine(eq, engine);
         if let Some(e) = error {
             return Err(format!("{origin}: the JIT failed ({e}); try --engine interpreter"));

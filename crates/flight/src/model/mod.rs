@@ -118,6 +118,20 @@ impl LauncherModel {
         Ok(LauncherModel { equations: Arc::new(d), origin: origin.to_string(), source: Some(src.into()) })
     }
 
+    /// [`LauncherModel::derive_with`] of the model file text `src`, already
+    /// derived as `eq` (a caller that reports the derivation's errors with
+    /// their places itself); `Err` for a problem with the launcher contract
+    /// or the engine.
+    pub fn from_equations(
+        eq: eom_symbolic::mechanics::equations::Equations,
+        src: &str,
+        origin: &str,
+        engine: Engine,
+    ) -> Result<LauncherModel, String> {
+        let d = derived::Derived::from_equations(eq, src, origin, engine)?;
+        Ok(LauncherModel { equations: Arc::new(d), origin: origin.to_string(), source: Some(src.into()) })
+    }
+
     /// [`LauncherModel::derive`] of the file at `path`.
     pub fn from_file(path: &std::path::Path) -> Result<LauncherModel, String> {
         let src = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;

@@ -90,6 +90,10 @@ impl Sampler<'_, '_, '_> {
             self.error = Some((SimErrorKind::NonFiniteState, t_curr, y_curr.to_vec()));
             return Next::Stop;
         }
+        if crate::interrupt::requested() {
+            self.error = Some((SimErrorKind::Interrupted, t_curr, y_curr.to_vec()));
+            return Next::Stop;
+        }
         // the start (before `started` is set below), then each step's end
         if let Some(steps) = self.steps.as_mut()
             && (t_curr > t_prev || !self.started)

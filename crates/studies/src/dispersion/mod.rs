@@ -380,6 +380,14 @@ pub fn disperse(
                 break;
             }
             let r = p.run_one(seed, i);
+            // an interrupted run is not a result: the block stays unwritten
+            // (flown again when the command is run again)
+            if eom_runtime::interrupt::requested() {
+                if let Ok(mut f) = failure.lock() {
+                    f.get_or_insert(FlyError::Interrupted);
+                }
+                break;
+            }
             if r.status != Status::Ok {
                 fails.fetch_add(1, Relaxed);
             }

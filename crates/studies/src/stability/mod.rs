@@ -242,6 +242,9 @@ pub fn run(sc: &Scenario, times: &[f64], progress: &mut dyn FnMut(usize, f64)) -
             .map_err(|message| FlyError::Setup { case: case.name.clone(), message })?;
         let mut points = Vec::with_capacity(times.len());
         for &t in times {
+            if eom_runtime::interrupt::requested() {
+                return Err(FlyError::Interrupted);
+            }
             let x = state(&nom, t, &case)?;
             let qbar = eom_flight::table::interp(&nom.t, &nom.qbar, t);
             let (p, _, _) = analyse(&flight, t, &x, qbar).map_err(|e| analysis_error(&case, e))?;
