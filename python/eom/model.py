@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Union
@@ -39,8 +40,10 @@ class Model:
 
     ``Model(text)`` derives the model file text ``text``;
     :meth:`Model.from_file` reads a file. A model file with errors raises
-    :class:`eom.ModelError` with every error's line and column. A model is
-    used from the thread that made it.
+    :class:`eom.ModelError` with every error's line and column. A model can
+    be used from any thread: the first call on another thread derives the
+    text again for that thread (the derivation keeps the file's source
+    positions, which stay on the thread that made them).
 
     Args:
         text: the model file's text (the model language of ``docs/guide/model-language.md``).
@@ -50,7 +53,20 @@ class Model:
     """
 
     def __init__(self, text: str, *, file: Optional[str] = None, engine: str = "jit") -> None:
-        self._m = _eom.Model(text, file, engine)
+        self._args = (text, file, engine)
+        self._owner = threading.get_ident()
+        self._first = _eom.Model(text, file, engine)
+        self._local = threading.local()
+
+    @property
+    def _m(self) -> Any:
+        """This thread's derivation of the model."""
+        if threading.get_ident() == self._owner:
+            return self._first
+        m = getattr(self._local, "model", None)
+        if m is None:
+            m = self._local.model = _eom.Model(*self._args)
+        return m
 
     @classmethod
     def from_file(cls, path: Union[str, "os.PathLike[str]"], *, engine: str = "jit") -> "Model":

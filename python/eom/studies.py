@@ -29,14 +29,14 @@ from .tables import read_csv
 PathOrText = Union[str, "os.PathLike[str]"]
 
 
-def _source(value: Optional[PathOrText], default_name: str) -> Tuple[Optional[str], str]:
+def _source(value: Optional[PathOrText], default_name: str, text_name: str) -> Tuple[Optional[str], str]:
     """``(text, name)`` of a scenario or model given as a path or as text."""
     if value is None:
         return None, default_name
     if isinstance(value, os.PathLike):
         return Path(value).read_text(), os.fspath(value)
     if "\n" in value:
-        return value, "<text>"
+        return value, text_name
     return Path(value).read_text(), value
 
 
@@ -52,8 +52,8 @@ def _folder(out: Optional[PathOrText]) -> Iterator[Path]:
 
 
 def _args(scenario: Optional[PathOrText], model: Optional[PathOrText], engine: str) -> Dict[str, Any]:
-    text, name = _source(scenario, "paper-launcher.toml (built in)")
-    mtext, mname = _source(model, "<model text>")
+    text, name = _source(scenario, "paper-launcher.toml (built in)", "<scenario text>")
+    mtext, mname = _source(model, "<model text>", "<model text>")
     return dict(scenario=text, scenario_name=name, model=mtext, model_file=mname, engine=engine)
 
 
