@@ -42,4 +42,9 @@ def state_text(state: State) -> str:
     if not isinstance(state, Mapping):
         msg = f"expected a dict in the eom eval contract or a state file's path, got {type(state).__name__}"
         raise InputError(f"state: {msg}", key="state", errors=[("state", msg)])
-    return json.dumps(_plain(state, ""))
+    try:
+        # the common case at C speed: plain Python numbers, all finite
+        return json.dumps(state, allow_nan=False)
+    except (TypeError, ValueError):
+        # numpy values, or a number that is not finite (named by _plain)
+        return json.dumps(_plain(state, ""))

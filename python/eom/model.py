@@ -59,11 +59,11 @@ class Model:
         self._local = threading.local()
 
     @property
-    def _m(self) -> Any:
+    def _m(self) -> _eom.Model:
         """This thread's derivation of the model."""
         if threading.get_ident() == self._owner:
             return self._first
-        m = getattr(self._local, "model", None)
+        m: Optional[_eom.Model] = getattr(self._local, "model", None)
         if m is None:
             m = self._local.model = _eom.Model(*self._args)
         return m
@@ -124,7 +124,7 @@ class Model:
         Raises :class:`eom.InputError` naming each bad key of the state, and
         :class:`eom.NumericalError` where the mass matrix is singular, a
         kinematic singularity is reached or a value is not finite."""
-        out = json.loads(self._m.eval_json(state_text(state)))
+        out: Dict[str, Any] = json.loads(self._m.eval_json(state_text(state)))
         nv = len(out["velocities"])
         out["mass_matrix"] = np.array(out["mass_matrix"], dtype=float).reshape(nv, nv)
         out["forces"] = np.array(out["forces"], dtype=float)

@@ -66,4 +66,5 @@ def tank(
         method=method,
         mesh=mesh,
     )
-    return json.loads(text)
+    report: Dict[str, Any] = json.loads(text)
+    return report

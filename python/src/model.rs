@@ -14,7 +14,7 @@ use eom::state::{Point, parse_state};
 use eom::symbolic::elaborate::Table;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
-use std::cell::OnceCell;
+use std::cell::{OnceCell, RefCell};
 
 /// A model file derived at run time. Used from the thread that made it:
 /// the derivation keeps the file's source positions, which stay on it.
@@ -25,6 +25,9 @@ pub struct Model {
     file: String,
     /// The Jacobians, derived on the first `linearize`.
     linearizer: OnceCell<Linearizer>,
+    /// The last state text read and its point: a loop over calls at one
+    /// state reads it once.
+    last: RefCell<Option<(String, Point)>>,
 }
 
 /// The element names of a table's families, in order (`psi[0]`).
@@ -40,10 +43,17 @@ impl Model {
     /// Reads a state file's text against the model (`InputError` naming
     /// every bad key).
     fn point(&self, py: Python<'_>, state: &str) -> PyResult<Point> {
-        parse_state(&self.it.eq, state).map_err(|e| {
+        if let Some((text, point)) = &*self.last.borrow()
+            && text == state
+        {
+            return Ok(point.clone());
+        }
+        let point = parse_state(&self.it.eq, state).map_err(|e| {
             let problems: Vec<(String, String)> = e.0.iter().map(|p| (p.key.clone(), p.msg.clone())).collect();
             errors::input(py, &e.to_string(), &problems)
-        })
+        })?;
+        *self.last.borrow_mut() = Some((state.to_string(), point.clone()));
+        Ok(point)
     }
 
     /// The state `(name, value)` of a point.
@@ -74,7 +84,7 @@ impl Model {
                 1,
             )?;
         }
-        Ok(Model { it, file, linearizer: OnceCell::new() })
+        Ok(Model { it, file, linearizer: OnceCell::new(), last: RefCell::new(None) })
     }
 
     /// The model's name (its `model` declaration).

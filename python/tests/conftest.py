@@ -21,7 +21,7 @@ STATES = MODELS / "states"
 def _eom_bin() -> Path:
     given = os.environ.get("EOM_BIN")
     if given:
-        return Path(given)
+        return Path(given).resolve()
     for profile in ("release", "debug"):
         p = ROOT / "target" / profile / "eom"
         if p.exists():
