@@ -13,8 +13,9 @@
 //! Values take the shape of their family (nested arrays, row-major); a
 //! parameter declared `(t, n)` with `n > 1` has its rates as an innermost
 //! array `[first, second, ...]`. `t` (s) defaults to 0; a section with no
-//! declared names may be left out. A missing or extra name, a wrong shape or
-//! a non-finite number is a [`StateError`] naming the key.
+//! declared names may be left out. A missing or extra name, a wrong shape,
+//! a non-finite number or a unit-norm group (a quaternion) off unit norm by
+//! more than [`NORM_TOLERANCE`] is a [`StateError`] naming the key.
 
 use eom_symbolic::algebra::expr::SymId;
 use eom_symbolic::elaborate::{Family, Table};
@@ -159,10 +160,13 @@ impl Point {
 pub fn parse_state(eq: &Equations, text: &str) -> Result<Point, StateErrors> {
     let v: Value =
         serde_json::from_str(text).map_err(|e| StateErrors(vec![err("(file)", format!("not valid JSON: {e}"))]))?;
-    let Value::Object(top) = v else { return Err(StateErrors(vec![err("(file)", "expected a JSON object")])) };
+    let Value::Object(mut top) = v else { return Err(StateErrors(vec![err("(file)", "expected a JSON object")])) };
     let mut errors: Vec<StateError> =
         duplicate_keys(text).into_iter().map(|k| err(&k, "given twice (JSON keeps only the last)")).collect();
     let m = &eq.model;
+    if let Some(Value::Object(vel)) = top.get_mut("velocities") {
+        errors.extend(ordinary_velocities_by_coordinate(eq, vel));
+    }
     let mut values = vec![0.0; m.pool.symbols().len()];
     const KEYS: [&str; 6] = ["t", "parameters", "parameter_rates", "coordinates", "velocities", "inputs"];
     for k in top.keys() {
@@ -192,7 +196,71 @@ pub fn parse_state(eq: &Equations, text: &str) -> Result<Point, StateErrors> {
     read("coordinates", &m.coords, &|k| vec![m.coords.elements[k].sym], None);
     let vel = eq.model.velocity_table();
     read("velocities", &vel, &|k| vec![m.velocities[k].sym], None);
+    errors.extend(off_unit_norm(eq, &values));
     if errors.is_empty() { Ok(Point { values, t }) } else { Err(StateErrors(errors)) }
+}
+
+/// An ordinary velocity keyed `der(x)` (as `eom simulate`'s columns, `eom
+/// derive` and an FMU's variables name it) renamed to `x`, its key in a
+/// state file; an error where both are given.
+fn ordinary_velocities_by_coordinate(eq: &Equations, vel: &mut serde_json::Map<String, Value>) -> Vec<StateError> {
+    let coords: Vec<&str> = eq.model.coords.families.iter().map(|f| f.name.as_str()).collect();
+    let ordinary: Vec<String> = eq
+        .model
+        .velocity_table()
+        .families
+        .iter()
+        .filter(|f| coords.contains(&f.name.as_str()))
+        .map(|f| f.name.clone())
+        .collect();
+    let mut errors = Vec::new();
+    for name in ordinary {
+        let spelled = format!("der({name})");
+        if let Some(v) = vel.remove(&spelled) {
+            if vel.contains_key(&name) {
+                errors.push(err(&format!("velocities.{spelled}"), format!("given twice, as `{name}` and `{spelled}`")));
+            } else {
+                vel.insert(name, v);
+            }
+        }
+    }
+    errors
+}
+
+/// Largest departure from 1 of the norm of a unit-norm group of
+/// coordinates (an attitude quaternion) that a state file may have. Within
+/// it the group is taken as given and normalized where it is evaluated, as
+/// the integrators do (a quaternion typed to four digits, `0.7071`, is
+/// 2·10⁻⁵ off); beyond it the state is an error, since normalizing it
+/// would change the attitude the file states.
+pub const NORM_TOLERANCE: f64 = 1e-3;
+
+/// The unit-norm groups of `values`' coordinates whose norm is more than
+/// [`NORM_TOLERANCE`] from 1, each an error at the group's first element.
+fn off_unit_norm(eq: &Equations, values: &[f64]) -> Vec<StateError> {
+    let m = &eq.model;
+    let name = |k: usize| {
+        m.coords
+            .families
+            .iter()
+            .find(|f| (f.start..f.start + f.len()).contains(&k))
+            .map_or_else(|| format!("#{k}"), |f| f.element_name(k - f.start))
+    };
+    let mut errors = Vec::new();
+    for group in &eq.norm_groups {
+        let norm = group.iter().map(|&k| values[m.coords.elements[k].sym.0 as usize].powi(2)).sum::<f64>().sqrt();
+        if norm.is_finite() && (norm - 1.0).abs() > NORM_TOLERANCE {
+            let names: Vec<String> = group.iter().map(|&k| name(k)).collect();
+            errors.push(err(
+                &format!("coordinates.{}", names[0]),
+                format!(
+                    "the unit-norm group ({}) has norm {norm}; expected 1 within {NORM_TOLERANCE} (divide each by the norm)",
+                    names.join(", ")
+                ),
+            ));
+        }
+    }
+    errors
 }
 
 /// A state file's JSON for `point` (the inverse of [`parse_state`]): every
@@ -387,6 +455,58 @@ mod tests {
             ["extra", "t", "parameters.mass", "parameters.m", "parameters.c", "coordinates.th[1]", "velocities"],
             "{e}"
         );
+    }
+
+    /// An ordinary velocity may be keyed as the flat outputs name it.
+    #[test]
+    fn an_ordinary_velocity_keyed_der_x_is_the_velocity_x() {
+        let src = "model R { index k in 0..2; parameters { m } coordinates { x, th[k] }
+            kinetic = 1/2*m*der(x)^2 + sum(k: 1/2*m*der(th[k])^2); }";
+        let eq = eom_symbolic::mechanics::derive_text(src).unwrap_or_else(|e| panic!("{e:?}"));
+        let by = |vel: &str| {
+            parse_state(
+                &eq,
+                &format!(
+                    r#"{{"parameters": {{"m": 1}}, "coordinates": {{"x": 0, "th": [0, 0]}}, "velocities": {vel}}}"#
+                ),
+            )
+        };
+        let plain = by(r#"{"x": 0.5, "th": [0.1, 0.2]}"#).unwrap_or_else(|e| panic!("{e}"));
+        let spelled = by(r#"{"der(x)": 0.5, "der(th)": [0.1, 0.2]}"#).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(plain, spelled);
+        let e = by(r#"{"x": 0.5, "der(x)": 0.5, "th": [0.1, 0.2]}"#).err().map(|e| e.to_string()).unwrap_or_default();
+        assert_eq!(e, "state file: `velocities.der(x)`: given twice, as `x` and `der(x)`");
+    }
+
+    /// A quaternion 10 % off unit norm was normalized without a word; one
+    /// typed to four digits is within the tolerance.
+    #[test]
+    fn a_quaternion_off_unit_norm_is_an_error_naming_it() {
+        let src =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/examples/rigid_body_quat.eom"))
+                .unwrap_or_default();
+        let eq = eom_symbolic::mechanics::derive_text(&src).unwrap_or_else(|e| panic!("{e:?}"));
+        assert_eq!(eq.norm_groups.len(), 1);
+        let state = |e0: f64, e2: f64| {
+            format!(
+                r#"{{ "parameters": {{ "m": 100.0, "Ixx": 10.0, "Iyy": 20.0, "Izz": 25.0, "Ixz": 1.0, "g": 9.81 }},
+                "coordinates": {{ "xn": 0.0, "yn": 0.0, "zn": -100.0, "e0": {e0}, "e1": 0.0, "e2": {e2}, "e3": 0.0 }},
+                "velocities": {{ "u": 50.0, "v": 0.0, "w": 1.0, "p": 0.0, "q": 0.01, "r": 0.0 }},
+                "inputs": {{ "Fx": 0.0, "Fy": 0.0, "Fz": 0.0, "Mx": 0.0, "My": 0.0, "Mz": 0.0 }} }}"#
+            )
+        };
+        // 0.7071² · 2 = 0.99998: typed to four digits
+        assert!(parse_state(&eq, &state(0.7071, 0.7071)).is_ok());
+        // 10 % long
+        let e = parse_state(&eq, &state(0.7071 * 1.1, 0.7071 * 1.1)).err().unwrap_or_else(|| panic!("accepted"));
+        assert_eq!(e.0.len(), 1);
+        assert_eq!(e.0[0].key, "coordinates.e0");
+        assert!(e.0[0].msg.contains("(e0, e1, e2, e3) has norm 1.09998"), "{}", e.0[0].msg);
+        // just past the tolerance, on either side
+        let r = (1.0 + 1.5 * NORM_TOLERANCE) / 2f64.sqrt();
+        assert!(parse_state(&eq, &state(r, r)).is_err());
+        let r = (1.0 - 1.5 * NORM_TOLERANCE) / 2f64.sqrt();
+        assert!(parse_state(&eq, &state(r, r)).is_err());
     }
 
     #[test]
