@@ -35,7 +35,13 @@ class Model:
     def eval_json(self, state: str) -> str:
         """``eom eval``'s JSON at the state-file text ``state``."""
     def simulate_rows(
-        self, state: str, until: float, tol: float = 1e-9, method: str = "dopri5", dt: float = 0.01
+        self,
+        state: str,
+        until: float,
+        tol: float = 1e-9,
+        method: str = "dopri5",
+        dt: float = 0.01,
+        max_steps: Optional[int] = None,
     ) -> Tuple[List[str], npt.NDArray[np.float64]]:
         """``eom simulate``'s columns and rows (``k × columns``)."""
     def linearize_arrays(

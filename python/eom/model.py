@@ -132,7 +132,13 @@ class Model:
         return out
 
     def simulate(
-        self, state: State, until: float, tol: float = 1e-9, method: str = "dopri5", dt: Optional[float] = None
+        self,
+        state: State,
+        until: float,
+        tol: float = 1e-9,
+        method: str = "dopri5",
+        dt: Optional[float] = None,
+        max_steps: Optional[int] = None,
     ) -> pd.DataFrame:
         """Integrates from ``state`` to ``until`` s: the table of ``eom
         simulate`` (columns ``t``, the state ``(q, w)``, ``T``, ``U``, ``D``;
@@ -142,11 +148,15 @@ class Model:
             method: ``"dopri5"`` (Dormand–Prince 5(4), adaptive), ``"rk4"``
                 (fixed step ``dt``) or ``"implicit"`` (ESDIRK 5(4), L-stable).
             tol: relative and absolute error per step of the adaptive methods.
+            max_steps: the step attempts the adaptive methods may take
+                (default 10 000 000; ``"rk4"`` takes the steps its span needs).
 
         The interpreter is released while it runs; Ctrl-C stops it
         (``KeyboardInterrupt``). Raises :class:`eom.NumericalError` with the
         time and state of a failure."""
-        columns, rows = self._m.simulate_rows(state_text(state), until, tol, method, 0.01 if dt is None else dt)
+        columns, rows = self._m.simulate_rows(
+            state_text(state), until, tol, method, 0.01 if dt is None else dt, max_steps
+        )
         return pd.DataFrame(rows, columns=columns)
 
     def linearize(self, state: State) -> Linearization:

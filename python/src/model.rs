@@ -156,7 +156,8 @@ impl Model {
     /// `eom simulate`'s table from the state of `state`: its column names
     /// and its rows (`t`, the state, `T`, `U`, `D`), with the interpreter
     /// released; Ctrl-C stops it.
-    #[pyo3(signature = (state, until, tol = 1e-9, method = "dopri5", dt = 0.01))]
+    #[pyo3(signature = (state, until, tol = 1e-9, method = "dopri5", dt = 0.01, max_steps = None))]
+    #[allow(clippy::too_many_arguments)]
     fn simulate_rows<'py>(
         &self,
         py: Python<'py>,
@@ -165,11 +166,12 @@ impl Model {
         tol: f64,
         method: &str,
         dt: f64,
+        max_steps: Option<usize>,
     ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
         let point = self.point(py, state)?;
         let method: MethodName =
             method.parse().map_err(|e: String| errors::input(py, &format!("method: {e}"), &[("method".into(), e)]))?;
-        let settings = Settings { until, method, dt, tol };
+        let settings = Settings { until, method, dt, tol, max_steps };
         settings
             .check(point.t)
             .map_err(|e| errors::input(py, &format!("{}: {}", e.key, e.msg), &[(e.key.into(), e.msg.clone())]))?;

@@ -82,6 +82,7 @@ def test_a_state_of_the_wrong_type() -> None:
         ({"until": 1.0, "tol": 1.0}, "tol"),
         ({"until": 1.0, "method": "euler"}, "method"),
         ({"until": 1e300}, "until"),  # too many rows
+        ({"until": 1.0, "max_steps": 0}, "max_steps"),
     ],
 )
 def test_bad_settings_name_their_key(kwargs, key: str) -> None:
@@ -102,6 +103,14 @@ def test_a_singular_mass_matrix_is_a_numerical_error_with_time_and_state() -> No
     with pytest.raises(eom.NumericalError) as e:
         m.simulate(s, until=1.0)
     assert e.value.time == 0.25
+
+
+def test_a_step_limit_stops_with_the_time_and_state() -> None:
+    m = eom.Model.from_file(CART_POLE)
+    with pytest.raises(eom.NumericalError) as e:
+        m.simulate(CART_STATE, until=100.0, max_steps=5)
+    assert e.value.time is not None and 0.25 < e.value.time < 100.0
+    assert set(e.value.state) == set(m.states)
 
 
 def test_a_bad_engine_name() -> None:

@@ -270,6 +270,7 @@ fn simulate_refuses_bad_tolerances_spans_and_outputs() {
         (vec!["--until", "1e300"], "output rows"),
         (vec!["--until", "1", "--out", "/dev/null"], "not a regular file"),
         (vec!["--until", "1", "--out", "/tmp/"], "not a regular file"),
+        (vec!["--until", "1", "--max-steps", "0"], "--max-steps: must be at least 1"),
     ] {
         let mut args: Vec<&str> = base.to_vec();
         args.extend(extra.iter());
@@ -280,6 +281,24 @@ fn simulate_refuses_bad_tolerances_spans_and_outputs() {
     use std::os::unix::fs::FileTypeExt;
     let meta = std::fs::metadata("/dev/null").map(|m| m.file_type().is_char_device()).unwrap_or(false);
     assert!(meta, "/dev/null is still a device");
+}
+
+/// The adaptive methods' step limit is the user's: a run that needs more
+/// steps stops with the time and state reached (exit 1), and RK4 takes as
+/// many as its span needs whatever the limit.
+#[test]
+fn simulate_takes_a_step_limit() {
+    let model = model_path("models/examples/slosh_cart.eom");
+    let state = model_path("models/states/slosh_cart.json");
+    let base = ["simulate", model.as_str(), "--state", state.as_str(), "--until", "2", "--max-steps", "5"];
+    let (code, _, err) = eom(&base);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("maximum number of steps reached at t = "), "{err}");
+    let mut rk4 = base.to_vec();
+    rk4.extend(["--method", "rk4", "--dt", "0.01"]);
+    let (code, out, err) = eom(&rk4);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 202, "a header and 201 rows");
 }
 
 /// Issue 12: a negative value is read as a value (and refused by the tank

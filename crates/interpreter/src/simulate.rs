@@ -52,7 +52,13 @@ pub struct Settings {
     pub dt: f64,
     /// Relative and absolute error per step of the adaptive methods.
     pub tol: f64,
+    /// Step attempts the adaptive methods may take (`None`:
+    /// [`MAX_STEPS`]); RK4 takes the steps its span needs.
+    pub max_steps: Option<usize>,
 }
+
+/// The adaptive methods' default step limit (the integrator's).
+pub const MAX_STEPS: usize = 10_000_000;
 
 /// A setting that cannot start a run: its name (`until`, `dt`, `tol`) and
 /// what is wrong.
@@ -67,7 +73,7 @@ pub struct SettingError {
 impl Settings {
     /// Checks the settings for a run starting at `t0` s.
     pub fn check(&self, t0: f64) -> Result<(), SettingError> {
-        let Settings { until, dt, tol, .. } = *self;
+        let Settings { until, dt, tol, max_steps, .. } = *self;
         let bad = |key, msg: String| Err(SettingError { key, msg });
         if !(dt > 0.0 && dt.is_finite()) {
             return bad("dt", format!("must be a positive number of seconds, got {dt}"));
@@ -82,6 +88,9 @@ impl Settings {
                     "must be a number from {TOL_MIN:e} to {TOL_MAX:e} (relative and absolute error per step), got {tol}"
                 ),
             );
+        }
+        if max_steps == Some(0) {
+            return bad("max_steps", "must be at least 1 step, got 0".into());
         }
         let rows = (until - t0) / dt;
         if rows > MAX_ROWS as f64 {
@@ -100,7 +109,12 @@ impl Settings {
             MethodName::Rk4 => Method::Rk4 { h: self.dt },
             MethodName::Implicit => Method::Implicit { rtol: self.tol, atol: self.tol, h_max: f64::INFINITY },
         };
-        Options { method, output_step: Some(self.dt), ..Options::default() }
+        Options {
+            method,
+            output_step: Some(self.dt),
+            max_steps: self.max_steps.unwrap_or(MAX_STEPS),
+            ..Options::default()
+        }
     }
 }
 

@@ -30,6 +30,10 @@ pub struct Args {
     /// Tolerance of the adaptive methods (relative and absolute).
     #[arg(long, default_value_t = 1e-9)]
     pub tol: f64,
+    /// Step attempts the adaptive methods may take (default 10 000 000;
+    /// rk4 takes the steps its span needs).
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<usize>,
     #[command(flatten)]
     pub engine: super::EngineArg,
 }
@@ -57,12 +61,12 @@ impl From<MethodName> for eom::simulate::MethodName {
 
 /// Runs `eom simulate`.
 pub fn run(a: Args) -> Result<(), Fail> {
-    let Args { model, state, until, out, method, dt, tol, engine } = a;
+    let Args { model, state, until, out, method, dt, tol, max_steps, engine } = a;
     let (model, state) = (model.as_path(), state.as_path());
     let (it, _) = load_with(model, engine.engine)?;
     let point = parse_state(&it.eq, &read(state)?).map_err(|e| Fail(2, e.to_string()))?;
-    let settings = Settings { until, method: method.into(), dt, tol };
-    settings.check(point.t).map_err(|e| Fail(2, format!("--{}: {}", e.key, e.msg)))?;
+    let settings = Settings { until, method: method.into(), dt, tol, max_steps };
+    settings.check(point.t).map_err(|e| Fail(2, format!("--{}: {}", e.key.replace('_', "-"), e.msg)))?;
     if let Some(path) = &out {
         super::regular_out(path)?;
         if path.as_os_str().to_string_lossy().ends_with('/') {
