@@ -481,6 +481,8 @@ mod tests {
     /// A quaternion 10 % off unit norm was normalized without a word; one
     /// typed to four digits is within the tolerance.
     #[test]
+    // 0.7071 is the point: the four digits a user types for 1/√2
+    #[allow(clippy::approx_constant)]
     fn a_quaternion_off_unit_norm_is_an_error_naming_it() {
         let src =
             std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/examples/rigid_body_quat.eom"))
