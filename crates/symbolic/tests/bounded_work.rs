@@ -197,3 +197,32 @@ fn bad_limits_are_errors() {
     assert!(e.contains("a limit must be a positive integer, found 0"), "{e}");
     assert!(e.contains("unknown limit `speed`"), "{e}");
 }
+
+/// A slosh cart with ten thousand pendulums derived for 4.6 minutes and
+/// then aborted on a 0.8 GB allocation (the round-three fuzz campaign);
+/// past the coordinates limit it is refused at the index that sizes it,
+/// before anything is elaborated.
+#[test]
+fn more_coordinates_than_the_limit_are_refused_at_their_index() {
+    let cart = |n: usize, limits: &str| {
+        format!(
+            "model C {{ {limits}\nindex k in 0..{n};\nparameters {{ m0, g, m[k], L[k] }}\ncoordinates {{ x, psi[k] }}\n\
+             let bob[k] = vec(x + L[k]*sin(psi[k]), -L[k]*cos(psi[k]), 0);\n\
+             kinetic = 1/2*m0*der(x)^2 + sum(k: 1/2*m[k]*norm2(der(bob[k])));\n\
+             potential = sum(k: m[k]*g*bob[k].y); }}"
+        )
+    };
+    let e = errors(&cart(10_000, ""));
+    assert!(e.starts_with("2:7: the model declares 10001 coordinates (index `k` sizes `psi`)"), "{e}");
+    assert!(e.contains("more than the limit of 1000") && e.contains("limits { coordinates: N }"), "{e}");
+    assert_eq!(e.lines().count(), 1, "one error, nothing elaborated after it: {e}");
+    // at the limit it derives, and the model may raise it
+    assert_eq!(derives(&cart(999, "")).nv(), 1000);
+    assert!(errors(&cart(1000, "")).contains("1001 coordinates"));
+    assert_eq!(derives(&cart(1000, "limits { coordinates: 1001 }")).nv(), 1001);
+    // quasi-velocities are counted alike
+    let quasi = "model Q { index k in 0..1500; coordinates { x[k] } quasi_velocities { w[k] } \
+                 kinematics { der(x[k]) = w[k]; } kinetic = sum(k: 1/2*w[k]^2); }";
+    let e = errors(quasi);
+    assert!(e.contains("1500 coordinates"), "{e}");
+}

@@ -105,6 +105,11 @@ pub struct Limits {
     /// summands of `sum`, forces (see [`crate::elaborate::elaborate`]; the
     /// pool itself does not use it).
     pub terms: u64,
+    /// Most coordinates, and most velocities, a model may declare (checked
+    /// when the index ranges are known, before any derivation: the
+    /// derivation's work and memory grow with the square of the count and
+    /// faster; the pool itself does not use it).
+    pub coordinates: u64,
 }
 
 impl Limits {
@@ -118,11 +123,18 @@ impl Limits {
     /// Default terms limit: one million (the 4×6×2 launcher expands a few
     /// thousand).
     pub const TERMS: u64 = 1_000_000;
+    /// Default coordinates limit: one thousand. A cart with a thousand slosh
+    /// pendulums derives in 2.7 s and 100 MB, two thousand in 11 s and
+    /// 280 MB, four thousand in 56 s and 0.96 GB (`eom derive --summary`,
+    /// release build, 2 cores); ten thousand aborted on a 0.8 GB
+    /// allocation after 4.6 minutes before the limit. The bundled models
+    /// have at most 64.
+    pub const COORDINATES: u64 = 1_000;
 }
 
 impl Default for Limits {
     fn default() -> Limits {
-        Limits { nodes: Limits::NODES, depth: Limits::DEPTH, terms: Limits::TERMS }
+        Limits { nodes: Limits::NODES, depth: Limits::DEPTH, terms: Limits::TERMS, coordinates: Limits::COORDINATES }
     }
 }
 

@@ -47,7 +47,9 @@ pub fn elaborate(m: &ast::Model) -> Result<Model, Errors> {
     let mut e = Elab::new(m);
     e.set_limits();
     e.declare();
-    let model = e.finish();
+    // past a size limit, nothing more is elaborated (it would take the
+    // time the limit is there to spare)
+    let model = if e.stopped { None } else { e.finish() };
     let Elab { errors, .. } = e;
     match model {
         Some(model) if errors.is_empty() => Ok(model),
@@ -136,7 +138,8 @@ impl<'a> Elab<'a> {
                             self.err(at, format!("the depth limit must be at most {}, found {v}", u32::MAX));
                         }
                     },
-                    // The parser admits only `nodes`, `depth` and `terms`.
+                    "coordinates" => limits.coordinates = *v,
+                    // The parser admits only `nodes`, `depth`, `terms` and `coordinates`.
                     _ => limits.terms = *v,
                 }
             }

@@ -360,11 +360,14 @@ impl Parser {
                 self.open('{')?;
                 let mut entries = Vec::new();
                 while *self.peek() != Tok::Close('}') {
-                    let name = self.name("`nodes`, `depth` or `terms`")?;
-                    if !["nodes", "depth", "terms"].contains(&name.text.as_str()) {
+                    let name = self.name("`nodes`, `depth`, `terms` or `coordinates`")?;
+                    if !["nodes", "depth", "terms", "coordinates"].contains(&name.text.as_str()) {
                         self.errors.push(
                             &name.loc,
-                            format!("unknown limit `{}`: expected `nodes`, `depth` or `terms`", name.text),
+                            format!(
+                                "unknown limit `{}`: expected `nodes`, `depth`, `terms` or `coordinates`",
+                                name.text
+                            ),
                         );
                     }
                     self.punct(':')?;
