@@ -202,8 +202,8 @@ fn rk4_runs_as_many_steps_as_the_span_takes() {
         Ok(())
     })
     .unwrap_or_else(|e| panic!("{e}"));
-    assert!((last.0 - 12.0).abs() < 1e-9, "ended at {}", last.0);
-    assert!((12_000..=12_002).contains(&stats.accepted), "{} steps", stats.accepted);
+    assert_eq!(last.0, 12.0, "the last step ends on the final time");
+    assert_eq!(stats.accepted, 12_000, "no sliver of a step at the end");
     assert!((last.1[0] - (12.0 * 2.0f64).cos()).abs() < 1e-9, "{:?}", last.1);
 }
 

@@ -301,6 +301,24 @@ fn simulate_takes_a_step_limit() {
     assert_eq!(out.lines().count(), 202, "a header and 201 rows");
 }
 
+/// RK4 over a whole number of steps takes exactly that many: 10 s at 1 ms
+/// took 10 001 (the last a sliver of about 1e-13 s, time accumulated step
+/// by step), and the last row is on `--until`.
+#[test]
+fn rk4_takes_the_steps_of_its_span_and_ends_on_until() {
+    let model = model_path("models/examples/slosh_cart.eom");
+    let state = model_path("models/states/slosh_cart.json");
+    let out = tmp("rk4.csv", "");
+    let (code, _, err) = eom(&[
+        "simulate", &model, "--state", &state, "--until", "10", "--method", "rk4", "--dt", "0.001", "--out", &out,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("10001 rows") && err.contains("(10000 steps, 0 rejected, 40001 evaluations)"), "{err}");
+    let text = std::fs::read_to_string(&out).unwrap_or_default();
+    let last = text.lines().last().unwrap_or_default();
+    assert!(last.starts_with("10.0,"), "{last}");
+}
+
 /// Issue 12: a negative value is read as a value (and refused by the tank
 /// model, naming it), not taken for an unknown flag.
 #[test]

@@ -121,7 +121,13 @@ pub(crate) struct Step<'a> {
     h: f64,
 }
 
-impl Step<'_> {
+impl<'a> Step<'a> {
+    /// The step `(t_prev, y_prev) → (t, y)` of another method, `dy` the
+    /// derivative at its end, `cont` its Hermite terms ([`hermite`]).
+    pub fn new(t_prev: f64, t: f64, y_prev: &'a [f64], y: &'a [f64], dy: &'a [f64], cont: &'a [Vec<f64>; 4]) -> Self {
+        Step { t_prev, t, y_prev, y, dy, cont, h: t - t_prev }
+    }
+
     /// The cubic Hermite interpolant of the step (through both ends and
     /// their derivatives) at `t`, into `out`.
     pub fn interpolate(&self, t: f64, out: &mut [f64]) {
@@ -136,6 +142,21 @@ impl Step<'_> {
             acc = acc * s1 + c1[i];
             out[i] = c0[i] + s * acc;
         }
+    }
+}
+
+/// The terms of the cubic Hermite interpolant of a step of size `h` from
+/// `y` (derivative `f`) to `y_new` (derivative `f_new`), as
+/// [`Step::interpolate`] reads them (the crate's arrangement).
+pub(crate) fn hermite(cont: &mut [Vec<f64>; 4], y: &[f64], y_new: &[f64], f: &[f64], f_new: &[f64], h: f64) {
+    let [c0, c1, c2, c3] = cont;
+    for i in 0..y.len() {
+        let ydiff = y_new[i] - y[i];
+        let bspl = (0.0 + h * f[i]) - ydiff;
+        c0[i] = y[i];
+        c1[i] = ydiff;
+        c2[i] = bspl;
+        c3[i] = (ydiff + (-h) * f_new[i]) - bspl;
     }
 }
 
@@ -358,15 +379,7 @@ pub(crate) fn solve(
             } else {
                 sv.eval(t_new, Buffer::New)?;
             }
-            let [c0, c1, c2, c3] = &mut sv.cont;
-            for i in 0..n {
-                let ydiff = sv.y_new[i] - y[i];
-                let bspl = (0.0 + h * sv.k[0][i]) - ydiff;
-                c0[i] = y[i];
-                c1[i] = ydiff;
-                c2[i] = bspl;
-                c3[i] = (ydiff + (-h) * sv.f_new[i]) - bspl;
-            }
+            hermite(&mut sv.cont, &y, &sv.y_new, &sv.k[0], &sv.f_new, h);
             std::mem::swap(&mut y_prev, &mut y);
             y.copy_from_slice(&sv.y_new);
             sv.k[0].copy_from_slice(&sv.f_new);

@@ -18,6 +18,7 @@
 //!   see [`crate::model::DRIFT`]), and the restarts it causes are counted.
 
 mod dopri5;
+mod rk4;
 pub use dopri5::same_point;
 mod ode;
 mod sampler;
@@ -187,30 +188,40 @@ pub fn integrate_with_steps(
                 x0.to_vec(),
             ));
         }
-        return dopri5_run(sys, t0, x0v.as_slice(), tf, opts, (rtol, atol, h_max, beta), sink, steps, &fail);
+        let settings = dopri5::Settings {
+            rtol,
+            atol,
+            h_max: h_max.min(tf - t0),
+            h_min: opts.h_min,
+            max_steps: opts.max_steps,
+            h0: opts.h0,
+            beta,
+        };
+        let x0 = x0v.as_slice();
+        return own_run(sys, t0, tf, opts, sink, steps, &fail, &mut |observe| {
+            dopri5::solve(sys, t0, tf, x0, settings, observe)
+        });
+    }
+    if let Method::Rk4 { h } = opts.method {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(fail(SimErrorKind::BadInput(format!("RK4 step {h} must be positive")), t0, x0.to_vec()));
+        }
+        let n = rk4::steps(t0, tf, h);
+        if n.is_nan() || n >= 1e12 {
+            return Err(fail(
+                SimErrorKind::BadInput(format!("RK4 step {h} s over {} s: {n:e} steps", tf - t0)),
+                t0,
+                x0.to_vec(),
+            ));
+        }
+        let x0 = x0v.as_slice();
+        return own_run(sys, t0, tf, opts, sink, steps, &fail, &mut |observe| rk4::solve(sys, t0, tf, x0, h, observe));
     }
     let ode = Ode::new(sys);
     let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink, steps);
     let mut handler = CrateSampler { sampler: &mut sampler, ode: &ode };
     let problem = IVP::ode(&ode, t0, tf, x0v);
     let result = match opts.method {
-        Method::Rk4 { h } => {
-            if !(h > 0.0 && h.is_finite()) {
-                return Err(fail(SimErrorKind::BadInput(format!("RK4 step {h} must be positive")), t0, x0.to_vec()));
-            }
-            // as many steps as the span takes (the solver crate's default
-            // stops at 10 000), and two to spare for the rounding of t
-            let steps = ((tf - t0) / h).ceil();
-            if steps.is_nan() || steps >= 1e12 {
-                return Err(fail(
-                    SimErrorKind::BadInput(format!("RK4 step {h} s over {} s: {steps:e} steps", tf - t0)),
-                    t0,
-                    x0.to_vec(),
-                ));
-            }
-            let method = ExplicitRungeKutta::rk4(h).max_steps(steps as usize + 2);
-            problem.method(method).solout(&mut handler).solve()
-        }
         Method::Implicit { rtol, atol, h_max } => {
             let mut m = DiagonallyImplicitRungeKutta::kvaerno745()
                 .rtol(rtol)
@@ -223,7 +234,7 @@ pub fn integrate_with_steps(
             }
             problem.method(m).solout(&mut handler).solve()
         }
-        Method::Dopri5 { .. } => unreachable!("flown by dopri5_run above"),
+        Method::Dopri5 { .. } | Method::Rk4 { .. } => unreachable!("flown by own_run above"),
     };
     let (outputs, restarts) = (sampler.outputs, sampler.restarts);
     let sampler_error = sampler.error.take();
@@ -251,28 +262,25 @@ pub fn integrate_with_steps(
     }
 }
 
-/// [`integrate`] with this crate's Dormand–Prince ([`dopri5`]).
+/// Observes each step of one of this crate's own methods.
+type Observe<'o> = dyn FnMut(&dopri5::Step<'_>) -> dopri5::Next + 'o;
+
+/// Runs one of this crate's own methods, handing each step to an observer.
+type OwnSolve<'s> = dyn FnMut(&mut Observe<'_>) -> Result<dopri5::Counts, dopri5::Failure> + 's;
+
+/// [`integrate`] with one of this crate's own methods ([`dopri5`],
+/// [`rk4`]): `solve` runs it from `x0`, handing each step to the sampler.
 #[allow(clippy::too_many_arguments)]
-fn dopri5_run<'c>(
+fn own_run<'c>(
     sys: &dyn System,
     t0: f64,
-    x0: &[f64],
     tf: f64,
     opts: &Options,
-    (rtol, atol, h_max, beta): (f64, f64, f64, f64),
     sink: &mut Sink<'_>,
     steps: Option<&'c mut StepSink<'c>>,
     fail: &dyn Fn(SimErrorKind, f64, Vec<f64>) -> SimError,
+    solve: &mut OwnSolve<'_>,
 ) -> Result<Stats, SimError> {
-    let settings = dopri5::Settings {
-        rtol,
-        atol,
-        h_max: h_max.min(tf - t0),
-        h_min: opts.h_min,
-        max_steps: opts.max_steps,
-        h0: opts.h0,
-        beta,
-    };
     let mut sampler = Sampler::new(sys, t0, tf, opts.output_step, sink, steps);
     let mut observe = |s: &dopri5::Step<'_>| {
         let mut interpolate = |t: f64| {
@@ -284,7 +292,7 @@ fn dopri5_run<'c>(
         };
         sampler.after_step(s.t, s.t_prev, s.y, s.y_prev, Some(s.dy), &mut interpolate)
     };
-    let result = dopri5::solve(sys, t0, tf, x0, settings, &mut observe);
+    let result = solve(&mut observe);
     let (outputs, restarts) = (sampler.outputs, sampler.restarts);
     match result {
         Err(dopri5::Failure::Eval(t, x, e)) => Err(fail(SimErrorKind::Eval(e), t, x)),
