@@ -17,12 +17,20 @@ use std::path::{Path, PathBuf};
 pub const MARKER: &str = ".eom-results";
 
 /// Checks that `out` can take results: absent, empty, or a directory an
-/// eom command wrote (bad input otherwise).
+/// eom command wrote, but not one that holds a dispersion campaign's flown
+/// runs (its `chunks/`: `eom disperse` resumes there; bad input otherwise).
 pub fn check(out: &Path) -> Result<(), FlyError> {
     let bad = |message: String| FlyError::Output { path: out.to_path_buf(), message };
     if let Ok(meta) = std::fs::symlink_metadata(out) {
         if !meta.is_dir() {
             return Err(bad("exists and is not a directory (the results are a directory of files)".into()));
+        }
+        if out.join("chunks").is_dir() {
+            return Err(bad(
+                "holds a dispersion campaign's flown runs (chunks/): results written here would replace them; \
+                 give another directory"
+                    .into(),
+            ));
         }
         let empty = std::fs::read_dir(out).map(|mut d| d.next().is_none()).unwrap_or(false);
         if !empty && !out.join(MARKER).exists() {
@@ -123,6 +131,13 @@ mod tests {
         std::fs::write(s.path().join("b.csv"), "2").unwrap_or_default();
         s.commit().unwrap_or_else(|e| panic!("{e}"));
         assert!(out.join("b.csv").exists() && !out.join("a.csv").exists(), "old results do not mix with new");
+        // a campaign's flown runs are never replaced by other results
+        let campaign = base.join("campaign");
+        std::fs::create_dir_all(campaign.join("chunks")).unwrap_or_default();
+        std::fs::write(campaign.join(MARKER), "").unwrap_or_default();
+        let e = Staging::new(&campaign).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.contains("flown runs (chunks/)"), "{e}");
+        assert!(campaign.join("chunks").is_dir());
         // a directory of other files, and a plain file, are refused
         let other = base.join("mine");
         std::fs::create_dir_all(&other).unwrap_or_default();

@@ -93,6 +93,12 @@ impl Shard {
             }
             return Ok(Some(Shard { index, count }));
         }
+        if let Some(n) = shards {
+            return Err(format!(
+                "--shards {n} is the shard count of a Kubernetes indexed Job, but JOB_COMPLETION_INDEX is not set: \
+                 outside such a Job give --shard K/{n}"
+            ));
+        }
         Ok(None)
     }
 }
@@ -135,5 +141,8 @@ mod tests {
         assert_eq!(Shard::from_env(&env(&k8s), Some(3)), Ok(Some(Shard { index: 1, count: 3 })));
         assert!(Shard::from_env(&env(&k8s), None).unwrap_err().contains("--shards"));
         assert_eq!(Shard::from_env(&env(&[]), None), Ok(None));
+        // --shards outside an indexed Job was ignored without a word
+        let e = Shard::from_env(&env(&[]), Some(4)).unwrap_err();
+        assert!(e.contains("JOB_COMPLETION_INDEX is not set") && e.contains("--shard K/4"), "{e}");
     }
 }
