@@ -262,6 +262,13 @@ keys = ["site.latitude_deg"]
 distribution = "choice"
 options = [1.0, 2.0]
 weights = [1.0]
+
+[[dispersions.values]]
+name = "heavy"
+keys = ["site.latitude_deg"]
+distribution = "choice"
+options = [30.0, 40.0]
+weights = [1e308, 1e308]
 "#;
     let errs = eom_studies::dispersion::spec::read_scenario(&bad, None).err().unwrap_or_else(|| panic!("accepted"));
     let text: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
@@ -277,6 +284,8 @@ weights = [1.0]
     has("dispersions.values[15].sigma", "no `sigma` for distribution uniform");
     has("dispersions.values[16].name", "not a metric's");
     has("dispersions.values[16].weights", "2 weights");
+    // each finite, their sum not (the fuzz campaign's: every draw biased)
+    has("dispersions.values[17].weights", "weights whose sum is finite");
 }
 
 /// Sample mean and standard deviation of 10⁵ draws of each distribution

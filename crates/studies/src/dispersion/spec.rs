@@ -548,6 +548,10 @@ fn check_one(p: &mut Problems, i: usize, d: &Dispersion, earlier: &[Dispersion])
                         p.fail(k("weights"), &format!("{} weights, one per option", o.len()), w.len());
                     } else if w.iter().any(|x| !(x.is_finite() && *x >= 0.0)) || w.iter().sum::<f64>() <= 0.0 {
                         p.fail(k("weights"), "finite weights ≥ 0, not all 0", format!("{w:?}"));
+                    } else if !w.iter().sum::<f64>().is_finite() {
+                        // each finite, their sum past f64: every draw's
+                        // probability w / Σw would be 0
+                        p.fail(k("weights"), "weights whose sum is finite (scale them down)", format!("{w:?}"));
                     }
                 }
             }
