@@ -21,7 +21,7 @@ use eom_fmu::description::{DESCRIPTION_FILE, TAPE_FILE};
 use eom_symbolic::mechanics::equations::Equations;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-pub use variables::{Exported, exported};
+pub use variables::{Exported, exported, model_identifier, name_clash};
 
 /// The FMI version of an export.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -78,6 +78,9 @@ pub fn write(
     out: &Path,
 ) -> Result<Exported, String> {
     let ex = exported(eq, point, tolerance, integrator)?;
+    if let Some(clash) = name_clash(&ex) {
+        return Err(clash);
+    }
     let lib = std::fs::read(library).map_err(|e| format!("cannot read `{}`: {e}", library.display()))?;
     let xml = xml::model_description(&ex, version);
     let json = serde_json::to_string_pretty(&ex.desc).map_err(|e| e.to_string())?;

@@ -48,6 +48,36 @@ pub struct Exported {
     pub derivative_deps: Vec<Vec<usize>>,
     /// Start time, s (the state's `t`).
     pub start_time: f64,
+    /// The model's own name (`modelName`; `desc.model` is its C identifier).
+    pub name: String,
+}
+
+/// The first variable name of `ex` that two variables share, as an error
+/// naming both (FMI requires unique names; a model may declare a name the
+/// FMU gives its own variables: `time`, `kinetic_energy`,
+/// `potential_energy`, `dissipation_function`, `eom.tolerance`).
+pub fn name_clash(ex: &Exported) -> Option<String> {
+    let mut seen: std::collections::HashMap<&str, &str> = std::collections::HashMap::new();
+    for v in &ex.desc.variables {
+        if let Some(first) = seen.insert(v.name.as_str(), v.description.as_str()) {
+            return Some(format!(
+                "the FMU would have two variables named `{}` ({first}; {}): FMI requires unique names; rename it in the model",
+                v.name, v.description
+            ));
+        }
+    }
+    None
+}
+
+/// The model's name as a C identifier, as FMI requires a model identifier
+/// (it names the binary): every character but ASCII letters, digits and
+/// `_` replaced by `_`, and `_` before a leading digit (`Föhn` → `F_hn`).
+pub fn model_identifier(name: &str) -> String {
+    let mut id: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    if id.is_empty() || id.starts_with(|c: char| c.is_ascii_digit()) {
+        id.insert(0, '_');
+    }
+    id
 }
 
 /// `der(der(x))` as FMI writes it, `der(x,2)`; other names unchanged.
@@ -206,7 +236,7 @@ pub fn exported(eq: &Equations, point: &Point, tolerance: f64, integrator: Integ
         m.coords.elements.iter().map(|c| c.sym.0).chain(m.velocities.iter().map(|v| v.sym.0)).collect();
     let mut desc = Description {
         format: FORMAT,
-        model: m.name.clone(),
+        model: model_identifier(&m.name),
         token: String::new(),
         symbols: pool.symbols().len(),
         time: m.time.0,
@@ -230,12 +260,28 @@ pub fn exported(eq: &Equations, point: &Point, tolerance: f64, integrator: Integ
     h.update(serde_json::to_string(&desc).map_err(|e| e.to_string())?.as_bytes());
     let hex: String = h.finalize().iter().map(|b| format!("{b:02x}")).collect();
     desc.token = format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32]);
-    Ok(Exported { desc, tape_text, derivative_of, derivatives, outputs, derivative_deps, start_time: point.t })
+    Ok(Exported {
+        desc,
+        tape_text,
+        derivative_of,
+        derivatives,
+        outputs,
+        derivative_deps,
+        start_time: point.t,
+        name: m.name.clone(),
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn model_identifiers_are_c_identifiers() {
+        assert_eq!(model_identifier("CartPole"), "CartPole");
+        assert_eq!(model_identifier("Föhn"), "F_hn");
+        assert_eq!(model_identifier("2stage"), "_2stage");
+    }
 
     #[test]
     fn derivative_names_follow_fmi() {

@@ -64,7 +64,7 @@ fn header(ex: &Exported) -> String {
     format!(
         "generationTool=\"eom {}\" description=\"{}: equations of motion derived by eom from its energies\" variableNamingConvention=\"structured\"",
         env!("CARGO_PKG_VERSION"),
-        escape(&ex.desc.model)
+        escape(&ex.name)
     )
 }
 
@@ -85,7 +85,8 @@ fn fmi3(ex: &Exported) -> String {
     writeln!(s, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>").unwrap();
     writeln!(
         s,
-        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{id}\" instantiationToken=\"{}\" {}>",
+        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{}\" instantiationToken=\"{}\" {}>",
+        escape(&ex.name),
         d.token,
         header(ex)
     )
@@ -148,7 +149,8 @@ fn fmi2(ex: &Exported) -> String {
     writeln!(s, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>").unwrap();
     writeln!(
         s,
-        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{id}\" guid=\"{}\" numberOfEventIndicators=\"0\" {}>",
+        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\" guid=\"{}\" numberOfEventIndicators=\"0\" {}>",
+        escape(&ex.name),
         d.token,
         header(ex)
     )

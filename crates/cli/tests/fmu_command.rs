@@ -188,3 +188,34 @@ fn bad_exports_are_refused_with_the_reason() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("warning: no --state"), "{err}");
 }
+
+/// FMI requires unique variable names and a C identifier for the model:
+/// a model that names a coordinate `time` (the FMU's independent variable)
+/// exported with duplicate names and exit 0; a non-ASCII model name became
+/// the model identifier and the binary's name.
+#[test]
+fn names_fmi_refuses_are_errors_or_made_identifiers() {
+    let d = dir();
+    let dup = d.join("dup.eom");
+    std::fs::write(&dup, "model Dup { parameters { m } coordinates { time } kinetic = 1/2*m*der(time)^2; }")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let out = d.join("dup.fmu");
+    let (code, err) = eom(&["fmu", dup.to_str().unwrap_or_default(), "--out", out.to_str().unwrap_or_default()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("two variables named `time`"), "{err}");
+    assert!(!out.exists(), "nothing written");
+    let fohn = d.join("fohn.eom");
+    std::fs::write(&fohn, "model Föhn { parameters { m } coordinates { x } kinetic = 1/2*m*der(x)^2; }")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let out = d.join("fohn.fmu");
+    let (code, err) = eom(&["fmu", fohn.to_str().unwrap_or_default(), "--out", out.to_str().unwrap_or_default()]);
+    assert_eq!(code, 0, "{err}");
+    let files = unzip(&out);
+    assert!(files.contains_key("binaries/x86_64-linux/F_hn.so"), "{:?}", files.keys());
+    let xml = String::from_utf8_lossy(&files["modelDescription.xml"]).to_string();
+    let root = elements(&xml, "fmiModelDescription");
+    assert_eq!(attr(root[0], "modelName"), Some("Föhn"));
+    for tag in ["ModelExchange", "CoSimulation"] {
+        assert_eq!(attr(elements(&xml, tag)[0], "modelIdentifier"), Some("F_hn"), "{tag}");
+    }
+}

@@ -103,6 +103,11 @@ pub fn run(a: Args) -> Result<(), Fail> {
         IntegratorName::Dopri5 => Integrator::Dopri5,
         IntegratorName::Implicit => Integrator::Implicit,
     };
+    // names the FMI standard refuses are the model's (bad input)
+    let names = eom::fmu::exported(&it.eq, &point, tolerance, integrator).map_err(|e| Fail(1, e))?;
+    if let Some(clash) = eom::fmu::name_clash(&names) {
+        return Err(Fail(2, clash));
+    }
     let ex = write(&it.eq, &point, version, tolerance, integrator, &lib, out).map_err(|e| Fail(1, e))?;
     let size = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);
     eprintln!(
