@@ -68,12 +68,13 @@ enum Command {
     Tank(cmd::tank::Args),
 }
 
-/// On SIGINT, SIGTERM or SIGHUP: removes this process's temporary files
+/// On SIGINT, SIGTERM, SIGHUP or SIGXFSZ (a file-size limit reached while
+/// writing a result): removes this process's temporary files
 /// and staging directories (see `eom_runtime::temporaries`) and exits with
 /// 128 + the signal number, as a shell reports a process killed by it.
 fn remove_temporaries_on_signals() {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
-    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else { return };
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM, SIGXFSZ};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP, SIGXFSZ]) else { return };
     std::thread::spawn(move || {
         if let Some(sig) = signals.forever().next() {
             eom_runtime::temporaries::remove_temporaries();

@@ -490,3 +490,32 @@ fn derive_summarizes_on_request() {
     let (code, _, err) = eom(&["derive", &model, "--summary", "--full"]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// A file-size limit (SIGXFSZ) reached while `fmu` or `simulate` writes
+/// left the temporary file behind; the command now removes it and ends
+/// with 128 + 25, `--out` not written.
+#[test]
+fn a_file_size_limit_leaves_no_temporaries() {
+    let dir = std::env::temp_dir().join(format!("eom-xfsz-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let eom = env!("CARGO_BIN_EXE_eom");
+    let model = model_path("models/examples/slosh_cart.eom");
+    let state = model_path("models/states/slosh_cart.json");
+    for (name, args) in [
+        ("run.csv", format!("simulate {model} --state {state} --until 100 --dt 0.001 --out run.csv")),
+        ("m.fmu", format!("fmu {model} --state {state} --out m.fmu")),
+    ] {
+        // 64 blocks of 512 bytes: the CSV (about 10 MB) and the FMU (about 2 MB) pass it
+        let script = format!("ulimit -f 64; exec {eom} {args}");
+        let out =
+            Command::new("bash").arg("-c").arg(&script).current_dir(&dir).output().unwrap_or_else(|e| panic!("{e}"));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_ne!(out.status.code(), Some(0), "{name}: {err}");
+        let left: Vec<String> = std::fs::read_dir(&dir)
+            .map(|d| d.flatten().map(|e| e.file_name().to_string_lossy().into()).collect())
+            .unwrap_or_default();
+        assert!(left.is_empty(), "{name}: left behind {left:?} ({err})");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
