@@ -98,6 +98,7 @@ pub fn fly(py: Python<'_>, e: FlyError) -> PyErr {
         }
         FlyError::Setup { case, message } => input(py, &text, &[(format!("cases.{case}"), message)]),
         FlyError::Output { message, .. } => input(py, &text, &[("out".into(), message)]),
+        FlyError::Input { path, message } => input(py, &text, &[(path.display().to_string(), message)]),
         FlyError::Simulation { error, .. } => {
             let state: Vec<(String, f64)> = error.names.iter().cloned().zip(error.state.iter().copied()).collect();
             numerical(py, &text, error.t.is_finite().then_some(error.t), &state)

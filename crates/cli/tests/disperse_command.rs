@@ -166,6 +166,9 @@ fn bad_input_exits_2_naming_what_is_wrong() {
     assert_eq!(std::fs::read_dir(&busy).map(|d| d.count()).unwrap_or(0), 1, "the folder is left as it was");
     let run = eom(&["merge", busy.to_str().unwrap_or(""), "--out", o], &[]);
     assert_eq!(run.status.code(), Some(2));
-    assert!(text(&run).1.contains("no campaign.json"), "{}", text(&run).1);
+    let err = text(&run).1;
+    assert!(err.contains("no campaign.json"), "{err}");
+    // the shard folder is input, not --out
+    assert!(err.starts_with(&format!("{}: no campaign.json", busy.display())), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }

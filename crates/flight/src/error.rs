@@ -48,6 +48,15 @@ pub enum FlyError {
         /// Why not.
         message: String,
     },
+    /// An input folder (a shard given to `merge`) cannot be read as what it
+    /// should be (bad input).
+    #[error("{path}: {message}")]
+    Input {
+        /// The folder.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A stop was requested from outside ([`eom_runtime::interrupt`]): the
     /// flights stopped where they were, nothing was written.
     #[error("interrupted")]

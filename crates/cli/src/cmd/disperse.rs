@@ -60,7 +60,7 @@ pub struct Args {
 
 fn fail(e: FlyError) -> Fail {
     match e {
-        FlyError::Scenario(_) | FlyError::Output { .. } => Fail(2, e.to_string()),
+        FlyError::Scenario(_) | FlyError::Output { .. } | FlyError::Input { .. } => Fail(2, e.to_string()),
         e => Fail(1, e.to_string()),
     }
 }

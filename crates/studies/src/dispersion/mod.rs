@@ -556,21 +556,29 @@ fn ranges(v: &[u64]) -> String {
 /// `out` appears only when complete ([`crate::output::Staging`]).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Report, FlyError> {
     let Some(first) = dirs.first() else { return Err(bad_out(out, "no shard directories given".into())) };
-    let campaign = read_campaign(first)?;
+    // the shards are input: their problems name the folder, not `--out`
+    let bad_in = |dir: &Path, message: String| FlyError::Input { path: dir.to_path_buf(), message };
+    let read = |dir: &Path| {
+        read_campaign(dir).map_err(|e| match e {
+            FlyError::Output { path, message } => FlyError::Input { path, message },
+            e => e,
+        })
+    };
+    let campaign = read(first)?;
     let mut seen = Vec::new();
     for d in dirs {
-        let c = read_campaign(d)?;
+        let c = read(d)?;
         if let Some(diff) = campaign.same(&c) {
-            return Err(bad_out(d, format!("belongs to another campaign than {} ({diff})", first.display())));
+            return Err(bad_in(d, format!("belongs to another campaign than {} ({diff})", first.display())));
         }
         if seen.contains(&c.shard) {
-            return Err(bad_out(d, format!("shard {}/{} given twice", c.shard.index, c.shard.count)));
+            return Err(bad_in(d, format!("shard {}/{} given twice", c.shard.index, c.shard.count)));
         }
         seen.push(c.shard);
     }
     let canonical = std::fs::read_to_string(first.join(SCENARIO_FILE)).map_err(io(&first.join(SCENARIO_FILE)))?;
     if sha256(&canonical) != campaign.scenario_sha256 {
-        return Err(bad_out(first, "scenario.toml does not match the campaign's SHA-256 (edited?)".into()));
+        return Err(bad_in(first, "scenario.toml does not match the campaign's SHA-256 (edited?)".into()));
     }
     let whole = Campaign { shard: Shard::WHOLE, ..campaign };
     let staging = crate::output::Staging::new(out)?;
@@ -579,7 +587,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Report, FlyError> {
         &staging.path().join("campaign.json"),
         (serde_json::to_string_pretty(&whole).unwrap_or_default() + "\n").as_bytes(),
     )?;
-    let stats = finish(staging.path(), &whole, dirs)?;
+    let stats = finish(staging.path(), &whole, dirs).map_err(|e| match e {
+        FlyError::Output { path, message } if dirs.iter().any(|d| path.starts_with(d)) => {
+            FlyError::Input { path, message }
+        }
+        e => e,
+    })?;
     staging.commit()?;
     Ok(Report { campaign: whole, flown: 0, skipped: 0, statistics: Some(stats) })
 }
