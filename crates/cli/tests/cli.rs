@@ -519,3 +519,17 @@ fn a_file_size_limit_leaves_no_temporaries() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--small` with an undeclared name printed the whole derivation before
+/// its error; now the error comes first and nothing is printed.
+#[test]
+fn a_bad_small_name_is_reported_before_anything_is_printed() {
+    let (code, out, err) = eom(&["derive", &model_path("models/examples/cart_pole.eom"), "--small", "foo"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("`foo` in the small quantities is not a declared name"), "{err}");
+    assert!(out.is_empty(), "printed before the error: {out}");
+    let (code, out, _) =
+        eom(&["derive", &model_path("models/examples/cart_pole.eom"), "--small", "th", "--order", "9"]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty(), "{out}");
+}

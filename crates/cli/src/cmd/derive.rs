@@ -63,6 +63,18 @@ pub fn run(a: Args) -> Result<(), Fail> {
             ),
         ));
     }
+    // the truncated equations first: a bad --small or --order is reported
+    // before anything is printed
+    let truncated = match &small {
+        Some(small) => {
+            let order = order.or(declared.map(|d| d.1)).unwrap_or(1);
+            if !(1..=4).contains(&order) {
+                return Err(Fail(2, format!("--order must be 1 to 4, got {order}")));
+            }
+            Some(describe_truncated(&it, small, order, syntax)?)
+        }
+        None => None,
+    };
     if !truncated_only {
         let listing = describe(&it, syntax);
         let text = listing.text();
@@ -76,12 +88,8 @@ pub fn run(a: Args) -> Result<(), Fail> {
     if linearize {
         emit(describe_jacobians(&it, syntax));
     }
-    if let Some(small) = small {
-        let order = order.or(declared.map(|d| d.1)).unwrap_or(1);
-        if !(1..=4).contains(&order) {
-            return Err(Fail(2, format!("--order must be 1 to 4, got {order}")));
-        }
-        emit(describe_truncated(&it, &small, order, syntax)?);
+    if let Some(text) = truncated {
+        emit(text);
     }
     Ok(())
 }
