@@ -699,6 +699,10 @@ pub enum ScenarioError {
     },
 }
 
+/// Most damping ratios a `[sweep]` may list: each is two more flights of
+/// `eom fly` (a sweep of 1 000 ran for an hour without a word).
+pub const MAX_SWEEP: usize = 20;
+
 /// Most key errors (unknown, missing, mistyped) one reading reports.
 pub const MAX_KEY_ERRORS: usize = 100;
 
@@ -1470,6 +1474,13 @@ impl Scenario {
             c.fail("guidance.pitch_rate_programme", "a table (law = \"pitch_rate_programme\")", "none");
         }
         if let Some(sw) = &self.sweep {
+            if sw.slosh_damping.len() > MAX_SWEEP {
+                c.fail(
+                    "sweep.slosh_damping",
+                    format!("at most {MAX_SWEEP} damping ratios (two flights each)"),
+                    format!("{} values", sw.slosh_damping.len()),
+                );
+            }
             c.increasing("sweep.slosh_damping", &sw.slosh_damping);
             for (i, z) in sw.slosh_damping.iter().enumerate() {
                 if z.is_finite() && !(*z > 0.0 && *z < 1.0) {

@@ -74,7 +74,7 @@ fn missing_unknown_and_mistyped_keys() {
 
 #[test]
 fn out_of_range_values_name_their_key() {
-    let cases: [(&str, &str, &[&str]); 20] = [
+    let cases: [(&str, &str, &[&str]); 21] = [
         ("mass = 1500.0", "mass = -1500.0", &["vehicle.structure[0].mass", "positive"]),
         ("height = 7.5 ", "height = 5.0 ", &["vehicle.tanks[0].liquid_mass", "at most the tank height 5"]),
         ("diameter = 1.3\nbottom = 10.0", "diameter = 0.0\nbottom = 10.0", &["vehicle.tanks[1].diameter", "positive"]),
@@ -113,6 +113,15 @@ fn out_of_range_values_name_their_key() {
         ("kick_angle_deg = 0.35", "kick_angle_deg = 60.0", &["guidance.gravity_turn.kick_angle_deg", "[0, 45]"]),
         ("blend = 10.0", "blend = 200.0", &["guidance.gravity_turn.blend", "before flight.duration"]),
         ("slosh_damping = [5e-4,", "slosh_damping = [0.0,", &["sweep.slosh_damping[0]", "(0, 1)"]),
+        // a sweep of a thousand ratios ran two thousand flights without bound
+        (
+            "slosh_damping = [5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2]",
+            &format!(
+                "slosh_damping = [{}]",
+                (1..=1000).map(|i| format!("{:e}", i as f64 * 1e-4)).collect::<Vec<_>>().join(", ")
+            ),
+            &["sweep.slosh_damping", "at most 20 damping ratios", "1000 values"],
+        ),
         ("max_angle_deg = 10.0", "max_angle_deg = 0.0", &["propulsion.control.max_angle_deg"]),
         ("name = \"wind\" ", "name = \"nominal\" ", &["cases[1].name", "not used by an earlier case"]),
     ];
