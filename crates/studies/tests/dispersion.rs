@@ -207,10 +207,15 @@ fn merge_refuses_mismatched_repeated_or_missing_shards() {
     let (a, b, other) = (shard(0, 1, "m0"), shard(1, 1, "m1"), shard(1, 2, "m1-seed2"));
     let out = tmp("merge-out");
     let message = |dirs: &[PathBuf]| match dispersion::merge(dirs, &out) {
-        Err(FlyError::Output { message, .. }) => message,
+        Err(FlyError::Output { message, .. } | FlyError::Input { message, .. }) => message,
         other => panic!("expected a refusal, got {other:?}"),
     };
     assert!(message(&[a.clone(), other.clone()]).contains("seed 2, not 1"));
+    // a shard's problem names the shard folder, not --out
+    match dispersion::merge(&[a.clone(), other.clone()], &out) {
+        Err(FlyError::Input { path, .. }) => assert_eq!(path, other),
+        e => panic!("expected the shard named, got {e:?}"),
+    }
     assert!(message(&[a.clone(), a.clone()]).contains("shard 0/2 given twice"));
     assert!(message(std::slice::from_ref(&a)).contains("runs missing: 2–3"));
     assert!(!out.exists(), "a refused merge writes nothing");
