@@ -434,28 +434,7 @@ mod tests {
     use nalgebra::DVector;
     use std::cell::RefCell;
 
-    /// `x″ = −x` (ω = 1 rad/s): `x = cos t`, `v = −sin t` from (1, 0).
-    struct Oscillator;
-
-    impl System for Oscillator {
-        fn nq(&self) -> usize {
-            1
-        }
-        fn nv(&self) -> usize {
-            1
-        }
-        fn state_names(&self) -> Vec<String> {
-            vec!["x".into(), "v".into()]
-        }
-        fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
-            dx[0] = x[1];
-            dx[1] = -x[0];
-            Ok(())
-        }
-        fn energy(&self, _t: f64, x: &[f64]) -> Result<Energy, EvalError> {
-            Ok(Energy { kinetic: 0.5 * x[1] * x[1], potential: 0.5 * x[0] * x[0], dissipation: 0.0 })
-        }
-    }
+    use crate::integrate::test_systems::Oscillator;
 
     /// An asymmetric rigid body (principal inertias 1, 2, 3 kg m²) under
     /// the torque `(0.3 sin 2t, 0.1, −0.2 cos t)` N m, and 0.5 N m more

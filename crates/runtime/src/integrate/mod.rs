@@ -323,3 +323,34 @@ fn crate_error(e: Error<f64, DVector<f64>>, names: &[String]) -> SimError {
     };
     SimError { kind, t, state, names: names.to_vec() }
 }
+
+/// Systems with closed-form solutions for the integrators' unit tests.
+#[cfg(test)]
+pub(crate) mod test_systems {
+    use crate::error::EvalError;
+    use crate::model::Energy;
+    use crate::system::System;
+
+    /// `x″ = −x` (ω = 1 rad/s): `x = cos t`, `v = −sin t` from (1, 0).
+    pub(crate) struct Oscillator;
+
+    impl System for Oscillator {
+        fn nq(&self) -> usize {
+            1
+        }
+        fn nv(&self) -> usize {
+            1
+        }
+        fn state_names(&self) -> Vec<String> {
+            vec!["x".into(), "v".into()]
+        }
+        fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
+            dx[0] = x[1];
+            dx[1] = -x[0];
+            Ok(())
+        }
+        fn energy(&self, _t: f64, x: &[f64]) -> Result<Energy, EvalError> {
+            Ok(Energy { kinetic: 0.5 * x[1] * x[1], potential: 0.5 * x[0] * x[0], dissipation: 0.0 })
+        }
+    }
+}

@@ -100,29 +100,9 @@ pub(crate) fn solve(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Energy, EvalError, Method, Options, integrate};
+    use crate::{Method, Options, integrate};
 
-    /// `q̈ = −q`: `q = cos t` from `(1, 0)`.
-    struct Oscillator;
-    impl System for Oscillator {
-        fn nq(&self) -> usize {
-            1
-        }
-        fn nv(&self) -> usize {
-            1
-        }
-        fn state_names(&self) -> Vec<String> {
-            vec!["q".into(), "der(q)".into()]
-        }
-        fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
-            dx[0] = x[1];
-            dx[1] = -x[0];
-            Ok(())
-        }
-        fn energy(&self, _t: f64, _x: &[f64]) -> Result<Energy, EvalError> {
-            Ok(Energy::default())
-        }
-    }
+    use crate::integrate::test_systems::Oscillator;
 
     fn final_error(h: f64) -> (f64, crate::Stats, f64) {
         let opts = Options { method: Method::Rk4 { h }, output_step: Some(0.5), ..Options::default() };
