@@ -60,13 +60,19 @@ impl Staging {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        std::fs::create_dir_all(&parent).map_err(io(&parent))?;
+        // a folder that cannot be made there is the path's problem (bad
+        // input), as for every command's --out
+        let unusable = |e: std::io::Error| FlyError::Output {
+            path: out.to_path_buf(),
+            message: format!("cannot be written ({e}): give a folder where results can be made"),
+        };
+        std::fs::create_dir_all(&parent).map_err(unusable)?;
         let tmp = parent.join(format!(".{name}.partial-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&tmp);
         register(&tmp);
         if let Err(e) = std::fs::create_dir(&tmp) {
             release(&tmp);
-            return Err(io(&tmp)(e));
+            return Err(unusable(e));
         }
         Ok(Staging { out: out.to_path_buf(), tmp, committed: false })
     }

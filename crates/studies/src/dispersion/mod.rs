@@ -456,7 +456,8 @@ fn prepare_dir(out: &Path, campaign: &Campaign, canonical: &str) -> Result<(), F
             return Ok(());
         }
     }
-    std::fs::create_dir_all(out).map_err(io(out))?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| bad_out(out, format!("cannot be written ({e}): give a folder where results can be made")))?;
     write_atomic(&out.join(SCENARIO_FILE), canonical.as_bytes())?;
     write_atomic(&out.join(crate::output::MARKER), b"results of an eom command\n")?;
     write_atomic(
