@@ -178,10 +178,10 @@ def read_runs(path: PathOrText) -> pd.DataFrame:
 
 def disperse(
     scenario: Optional[PathOrText] = None,
-    *,
-    runs: int,
+    runs: Optional[int] = None,
     seed: int = 1,
     threads: Optional[int] = None,
+    *,
     model: Optional[PathOrText] = None,
     out: Optional[PathOrText] = None,
     engine: str = "jit",
@@ -191,6 +191,11 @@ def disperse(
     from ChaCha8(``seed``) on stream ``i``, on ``threads`` threads (default
     one per core). With ``out`` an existing campaign of the same settings
     is resumed."""
+    if runs is None:
+        from .errors import InputError
+
+        msg = "the number of runs is required (runs=N)"
+        raise InputError(f"runs: {msg}", key="runs", errors=[("runs", msg)])
     with _folder(out) as folder:
         _eom.disperse(os.fspath(folder), runs, seed, threads, **_args(scenario, model, engine))
         result = Campaign(

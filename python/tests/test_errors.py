@@ -165,6 +165,9 @@ def test_bad_times_and_runs() -> None:
         eom.disperse(runs=0)
     assert e.value.key == "runs"
     with pytest.raises(eom.InputError) as e:
+        eom.disperse()
+    assert e.value.key == "runs"
+    with pytest.raises(eom.InputError) as e:
         eom.disperse(runs=3, threads=0)
     assert e.value.key == "threads"
 
