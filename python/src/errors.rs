@@ -76,8 +76,13 @@ pub fn numerical(py: Python<'_>, message: &str, time: Option<f64>, state: &[(Str
 
 /// The `NumericalError` of an integration's failure.
 pub fn simulation(py: Python<'_>, e: &eom::runtime::SimError) -> PyErr {
+    simulation_with(py, &e.to_string(), e)
+}
+
+/// [`simulation`] with another message (a flight's, naming its case).
+fn simulation_with(py: Python<'_>, message: &str, e: &eom::runtime::SimError) -> PyErr {
     let state: Vec<(String, f64)> = e.names.iter().cloned().zip(e.state.iter().copied()).collect();
-    numerical(py, &e.to_string(), e.t.is_finite().then_some(e.t), &state)
+    numerical(py, message, e.t.is_finite().then_some(e.t), &state)
 }
 
 /// A flight's or a study's failure: the scenario's and the output path's
@@ -99,10 +104,7 @@ pub fn fly(py: Python<'_>, e: FlyError) -> PyErr {
         FlyError::Setup { case, message } => input(py, &text, &[(format!("cases.{case}"), message)]),
         FlyError::Output { message, .. } => input(py, &text, &[("out".into(), message)]),
         FlyError::Input { path, message } => input(py, &text, &[(path.display().to_string(), message)]),
-        FlyError::Simulation { error, .. } => {
-            let state: Vec<(String, f64)> = error.names.iter().cloned().zip(error.state.iter().copied()).collect();
-            numerical(py, &text, error.t.is_finite().then_some(error.t), &state)
-        }
+        FlyError::Simulation { error, .. } => simulation_with(py, &text, &error),
         FlyError::Guard { time, .. } => numerical(py, &text, Some(time), &[]),
         FlyError::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(text),
         FlyError::Io { .. } => pyo3::exceptions::PyOSError::new_err(text),

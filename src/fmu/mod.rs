@@ -81,6 +81,12 @@ pub fn write(
     if let Some(clash) = name_clash(&ex) {
         return Err(clash);
     }
+    write_exported(ex, version, library, out)
+}
+
+/// [`write`] of a model already [`exported`] (and its names checked,
+/// [`name_clash`]).
+pub fn write_exported(ex: Exported, version: Version, library: &Path, out: &Path) -> Result<Exported, String> {
     let lib = std::fs::read(library).map_err(|e| format!("cannot read `{}`: {e}", library.display()))?;
     let xml = xml::model_description(&ex, version);
     let json = serde_json::to_string_pretty(&ex.desc).map_err(|e| e.to_string())?;

@@ -1,7 +1,7 @@
 //! `eom fmu`: exports a model file as an FMU (see [`eom::fmu`]).
 
 use super::{Fail, load, read};
-use eom::fmu::{Integrator, Version, find_library, write};
+use eom::fmu::{Integrator, Version, find_library, write_exported};
 use eom::state::{Point, parse_state};
 use std::path::{Path, PathBuf};
 
@@ -104,11 +104,11 @@ pub fn run(a: Args) -> Result<(), Fail> {
         IntegratorName::Implicit => Integrator::Implicit,
     };
     // names the FMI standard refuses are the model's (bad input)
-    let names = eom::fmu::exported(&it.eq, &point, tolerance, integrator).map_err(|e| Fail(1, e))?;
-    if let Some(clash) = eom::fmu::name_clash(&names) {
+    let ex = eom::fmu::exported(&it.eq, &point, tolerance, integrator).map_err(|e| Fail(1, e))?;
+    if let Some(clash) = eom::fmu::name_clash(&ex) {
         return Err(Fail(2, clash));
     }
-    let ex = write(&it.eq, &point, version, tolerance, integrator, &lib, out).map_err(|e| Fail(1, e))?;
+    let ex = write_exported(ex, version, &lib, out).map_err(|e| Fail(1, e))?;
     let size = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);
     eprintln!(
         "wrote {} (FMI {}, Model Exchange and Co-Simulation): {} states, {} variables, {} KiB{}",

@@ -57,16 +57,10 @@ pub fn layout_of(m: &eom_symbolic::elaborate::Model) -> Layout {
 }
 
 impl Derived {
-    /// Derives the model file text `src` read from `origin`, its tape
-    /// evaluated by `engine`; `Err` with every model error as
-    /// `origin:line:column: message`, or the contract's problems.
-    pub fn from_text(src: &str, origin: &str, engine: eom_interpreter::engine::Engine) -> Result<Derived, String> {
-        let eq = eom_symbolic::mechanics::derive_text(src).map_err(|e| e.with_file(origin))?;
-        Self::from_equations(eq, src, origin, engine)
-    }
-
-    /// [`Derived::from_text`] of the model file text `src` already derived
-    /// as `eq`.
+    /// The launcher model of the model file text `src` read from `origin`
+    /// (for messages), already derived as `eq`, its tape evaluated by
+    /// `engine`: the contract's problems, or a JIT that failed, as
+    /// `origin: message`.
     pub fn from_equations(
         eq: eom_symbolic::mechanics::equations::Equations,
         src: &str,

@@ -114,8 +114,8 @@ impl LauncherModel {
 
     /// [`LauncherModel::derive`] with the tape evaluated by `engine`.
     pub fn derive_with(src: &str, origin: &str, engine: Engine) -> Result<LauncherModel, String> {
-        let d = derived::Derived::from_text(src, origin, engine)?;
-        Ok(LauncherModel { equations: Arc::new(d), origin: origin.to_string(), source: Some(src.into()) })
+        let eq = eom_symbolic::mechanics::derive_text(src).map_err(|e| e.with_file(origin))?;
+        Self::from_equations(eq, src, origin, engine)
     }
 
     /// [`LauncherModel::derive_with`] of the model file text `src`, already

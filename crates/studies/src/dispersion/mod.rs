@@ -559,12 +559,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Report, FlyError> {
     let Some(first) = dirs.first() else { return Err(bad_out(out, "no shard directories given".into())) };
     // the shards are input: their problems name the folder, not `--out`
     let bad_in = |dir: &Path, message: String| FlyError::Input { path: dir.to_path_buf(), message };
-    let read = |dir: &Path| {
-        read_campaign(dir).map_err(|e| match e {
-            FlyError::Output { path, message } => FlyError::Input { path, message },
-            e => e,
-        })
+    let as_input = |e: FlyError| match e {
+        FlyError::Output { path, message } if dirs.iter().any(|d| path.starts_with(d)) => {
+            FlyError::Input { path, message }
+        }
+        e => e,
     };
+    let read = |dir: &Path| read_campaign(dir).map_err(as_input);
     let campaign = read(first)?;
     let mut seen = Vec::new();
     for d in dirs {
@@ -588,12 +589,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Report, FlyError> {
         &staging.path().join("campaign.json"),
         (serde_json::to_string_pretty(&whole).unwrap_or_default() + "\n").as_bytes(),
     )?;
-    let stats = finish(staging.path(), &whole, dirs).map_err(|e| match e {
-        FlyError::Output { path, message } if dirs.iter().any(|d| path.starts_with(d)) => {
-            FlyError::Input { path, message }
-        }
-        e => e,
-    })?;
+    let stats = finish(staging.path(), &whole, dirs).map_err(as_input)?;
     staging.commit()?;
     Ok(Report { campaign: whole, flown: 0, skipped: 0, statistics: Some(stats) })
 }

@@ -114,9 +114,14 @@ impl Elab<'_> {
         if let Some((_, q)) = &ast.quasi_velocities {
             self.quasi = self.declare_table(q, "quasi-velocity");
         }
-        let (coords, quasi) = (self.coords.clone(), self.quasi.clone());
-        self.within_coordinates_limit(&coords, "coordinates");
-        self.within_coordinates_limit(&quasi, "quasi-velocities");
+        let past: Vec<(Loc, String)> = [(&self.coords, "coordinates"), (&self.quasi, "quasi-velocities")]
+            .into_iter()
+            .filter_map(|(table, what)| self.past_coordinates_limit(table, what))
+            .collect();
+        for (at, msg) in past {
+            self.stopped = true;
+            self.err(&at, msg);
+        }
         for (i, l) in ast.lets.iter().enumerate() {
             if self.claim(&l.name, Kind::Let(i)) {
                 for ix in &l.indices {
@@ -132,31 +137,30 @@ impl Elab<'_> {
         }
     }
 
-    /// An error where `table` (the coordinates, or the quasi-velocities)
-    /// has more elements than the coordinates limit, at the declaration of
+    /// The error where `table` (the coordinates, or the quasi-velocities)
+    /// has more elements than the coordinates limit: at the declaration of
     /// the index that sizes its largest family (at the family where no
-    /// index does).
-    fn within_coordinates_limit(&mut self, table: &Table, what: &str) {
+    /// index does), and its message.
+    fn past_coordinates_limit(&self, table: &Table, what: &str) -> Option<(Loc, String)> {
         let n = table.elements.len() as u64;
         if n <= self.limits.coordinates {
-            return;
+            return None;
         }
-        let Some(largest) = table.families.iter().max_by_key(|f| f.len()) else { return };
+        let largest = table.families.iter().max_by_key(|f| f.len())?;
         let widest = largest.indices.iter().zip(&largest.dims).max_by_key(|(_, d)| **d).map(|(ix, _)| ix.clone());
         let at = widest
             .as_ref()
             .and_then(|ix| self.ast.indices.iter().find(|d| d.name.text == *ix))
             .map_or_else(|| largest.loc.clone(), |d| d.name.loc.clone());
         let by = widest.map(|ix| format!(" (index `{ix}` sizes `{}`)", largest.name)).unwrap_or_default();
-        self.stopped = true;
-        self.err(
-            &at,
+        Some((
+            at,
             format!(
                 "the model declares {n} {what}{by}, more than the limit of {}: the derivation's work and memory \
                  grow with the square of the count (raise it with the model item `limits {{ coordinates: N }}`)",
                 self.limits.coordinates
             ),
-        );
+        ))
     }
 
     pub(super) fn finish(&mut self) -> Option<Model> {
